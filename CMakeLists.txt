@@ -70,6 +70,7 @@ set(EOU_CORE_SOURCES
   src/eou/io/ipm_yaml_writer.cpp
   src/eou/io/iscwsa_json.cpp
   src/eou/io/overlap_inputs.cpp
+  src/eou/io/program_yaml.cpp
   src/eou/io/raw_survey_csv.cpp
   src/eou/io/report_doc.cpp
   src/eou/io/sensor_log.cpp
@@ -79,6 +80,7 @@ set(EOU_CORE_SOURCES
   src/eou/io/wmm2025_cof.cpp
   src/eou/io/yaml_document.cpp
   src/eou/kalman.cpp
+  src/eou/leg_runner.cpp
   src/eou/magnetic_reference.cpp
   src/eou/model_check.cpp
   src/eou/model_hash.cpp
@@ -105,6 +107,7 @@ set(EOU_INTERNAL_HEADERS
   io/csv_tokenizer.hpp
   io/model_terms.hpp
   io/text.hpp
+  leg_runner.hpp
   propagate_impl.hpp
 )
 
@@ -163,6 +166,7 @@ set(EOU_CLI_SOURCES
   src/cli/overlap_io.cpp
   src/cli/parallel.cpp
   src/cli/process.cpp
+  src/cli/program_options.cpp
   src/cli/progress.cpp
   src/cli/well_options.cpp
 )
@@ -236,6 +240,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/model_roundtrip_test.cpp
     tests/unit/output_targets_test.cpp
     tests/unit/overlap_test.cpp
+    tests/unit/program_test.cpp
     tests/unit/propagate_test.cpp
     tests/unit/raw_survey_test.cpp
     tests/unit/repo_hygiene_test.cpp

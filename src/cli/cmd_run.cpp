@@ -1,5 +1,6 @@
 // eou run -- docs/cli.md "eou run". Streams the station table block by block.
 #include "cli/app.hpp"
+#include "cli/program_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
 
@@ -35,6 +36,8 @@ struct RunOptions {
     bool per_term = false;
     bool strict = false; // refuse stations outside the model's validity (validity.hpp)
     std::string filtered_azimuth;
+    std::string program;              // --program FILE
+    std::vector<std::string> legs;    // --leg MODEL:TO_MD
     WellOptions well;
 };
 
@@ -67,20 +70,42 @@ int execute(const RunOptions& o, Context& ctx) {
                                                                     : PositionMethod::MinimumCurvature;
     const WellParameters cli_params = o.well.parameters();
 
-    ToolModel model = io::load_model_file(o.model); // YAML, ISCWSA JSON or COMPASS .IPM by extension
-    for (const auto& w : model.load_warnings) ctx.warn(w);
+    const ProgramSpec spec = read_program_spec(o.program, o.legs);
+    if (spec.given == !o.model.empty())
+        throw Error(spec.given ? "--model and a survey program (--program/--leg) both given; "
+                                 "expected one of them"
+                               : "no tool model; expected --model FILE, --program FILE or --leg "
+                                 "MODEL:TO_MD");
+    std::string survey_path = o.survey;
+    if (survey_path.empty()) survey_path = spec.file.survey;
+    if (survey_path.empty())
+        throw Error("no survey; expected --survey FILE (or survey: in the program file)");
+    if (spec.given && !o.filtered_azimuth.empty())
+        throw Error("--filtered-azimuth applies to one model; with a survey program, put the "
+                    "filtered-azimuth model in the program's leg instead");
+
+    std::optional<ToolModel> single;
+    if (!spec.given) {
+        single.emplace(io::load_model_file(o.model)); // YAML, ISCWSA JSON or COMPASS .IPM by extension
+        for (const auto& w : single->load_warnings) ctx.warn(w);
+    }
     std::vector<std::string> replaced;
     std::optional<FilteredAzimuth> filtered;
     if (!o.filtered_azimuth.empty()) {
         filtered = parse_filtered_azimuth(o.filtered_azimuth);
-        model = apply_filtered_azimuth(model, *filtered, replaced);
+        *single = apply_filtered_azimuth(*single, *filtered, replaced);
     }
     // Streaming: the survey is read, prepared and propagated in chunks (run.hpp), and rows are
     // written as they are computed, so memory does not grow with the number of stations.
-    io::SurveyCsvFile source(o.survey, ctx.in, o.well.read_options());
+    io::SurveyCsvFile source(survey_path, ctx.in, o.well.read_options());
     io::SurveyCsvReader& reader = source.reader();
     for (const auto& w : reader.warnings()) ctx.warn(w);
     const Survey& survey = reader.header();
+    const double depth_factor = io::depth_unit_factor(reader.depth_unit());
+    LoadedTools loaded;
+    if (spec.given) loaded = load_program_tools(spec, depth_factor, ctx);
+    const WellTools tools = spec.given ? loaded.tools : WellTools(*single);
+    const ToolModel& model = tools.first_model();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
     CsvStations stations(source, bar);
     RunSettings rs;
@@ -90,7 +115,7 @@ int execute(const RunOptions& o, Context& ctx) {
     rs.propagation.per_term = o.per_term;
     rs.ellipsoid = !o.per_term; // the long format has no axis columns
     rs.propagation.time = o.well.time_base();
-    WellRun run(WellTools(model), stations, rs, [&ctx, &bar](const std::string& w) {
+    WellRun run(tools, stations, rs, [&ctx, &bar](const std::string& w) {
         bar.finish(); // a warning starts its own line
         ctx.warn(w);
     });
@@ -100,9 +125,14 @@ int execute(const RunOptions& o, Context& ctx) {
     // Header (docs/cli.md: version, model, survey, sigma, units, method).
     std::vector<std::string> header;
     header.push_back(std::string("eou ") + EOU_VERSION + " run");
-    header.push_back("model: " + model.info.short_name + " (id " + model.info.id +
-                     (model.info.revision.empty() ? "" : ", revision " + model.info.revision) +
-                     ", " + std::to_string(run.terms().size()) + " terms) from " + o.model);
+    if (spec.given) {
+        for (auto& line : program_header(loaded, io::depth_unit_name(reader.depth_unit()), depth_factor))
+            header.push_back(std::move(line));
+    } else {
+        header.push_back("model: " + model.info.short_name + " (id " + model.info.id +
+                         (model.info.revision.empty() ? "" : ", revision " + model.info.revision) +
+                         ", " + std::to_string(run.terms().size()) + " terms) from " + o.model);
+    }
     header.push_back("survey: " + survey.source + " (" +
                      (reader.done() ? std::to_string(reader.stations_read()) + " stations"
                                     : "more than " + std::to_string(reader.stations_read()) +
@@ -147,14 +177,26 @@ int execute(const RunOptions& o, Context& ctx) {
     }
 
     std::vector<std::string> columns;
-    if (o.per_term) columns = {"md", "term", "cov_nn", "cov_ee", "cov_vv", "cov_ne", "cov_nv", "cov_ev"};
-    else {
+    if (o.per_term) {
+        columns = {"md", "term", "cov_nn", "cov_ee", "cov_vv", "cov_ne", "cov_nv", "cov_ev"};
+        if (spec.given) {
+            columns.insert(columns.begin() + 1, "leg");
+            header.push_back("leg: the leg of an R or S term's source (1 = first), 'well' for W "
+                             "and G terms (one error over all legs), empty for TOTAL");
+        }
+    } else {
         columns = io::station_columns(true);
+        if (spec.given) {
+            columns.push_back("leg");
+            header.push_back("leg: the program leg that measured the station (1 = first; the "
+                             "tie-on is in leg 1)");
+        }
         columns.push_back("flags");
         header.push_back("flags: validity rules a station breaks (inc-range, xy-gyrocompass, "
                          "gyro-continuous; docs/gyro-model.md §6), empty when valid");
     }
-    const ValidityCheck validity(model);
+    std::vector<ValidityCheck> validity;
+    for (const ToolLeg& leg : tools.legs) validity.emplace_back(*leg.model);
     double prev_inc = 0;
 
     io::AtomicFile file(o.output, ctx.out);
@@ -165,14 +207,15 @@ int execute(const RunOptions& o, Context& ctx) {
     WellRun::Block b;
     while (run.next(b)) {
         for (const StationRow& r : b.rows) {
-            const std::uint8_t vf = validity.flags(r.index, prev_inc, r.inc);
+            const ValidityCheck& vc = validity[r.leg];
+            const std::uint8_t vf = vc.flags(r.index, prev_inc, r.inc);
             prev_inc = r.inc;
             if (vf && o.strict)
                 throw InputError({survey.source, r.line, 0, ""},
                                  "station at MD " + num_text(r.md) + " m, inclination " +
                                      deg_text(r.inc) + " deg, is outside the validity of " +
-                                     "model " + model.info.short_name + " (" +
-                                     validity.rule_text(vf) + "; rules broken: " +
+                                     "model " + tools.legs[r.leg].model->info.short_name + " (" +
+                                     vc.rule_text(vf) + "; rules broken: " +
                                      ValidityCheck::names(vf) +
                                      "); expected stations the model covers, or run without "
                                      "--strict to get them flagged in the flags column");
@@ -181,19 +224,34 @@ int execute(const RunOptions& o, Context& ctx) {
                 for (std::size_t t = 0; t < b.raw.per_term.size(); ++t) {
                     rw.begin_row();
                     rw.number(r.md / lu);
+                    if (spec.given) {
+                        const std::size_t leg = run.term_leg(t);
+                        rw.text(leg == WellRun::kWholeWell ? std::string("well") : std::to_string(leg + 1));
+                    }
                     rw.text(run.terms()[t]->code);
                     for (int comp = 0; comp < 6; ++comp) rw.number(b.raw.per_term[t][comp][j]);
                     rw.end_row();
                 }
+                if (tools.tie_on.has_cov) {
+                    const Cov6& c = tools.tie_on.cov;
+                    rw.begin_row();
+                    rw.number(r.md / lu);
+                    if (spec.given) rw.text("");
+                    rw.text("TIE-ON");
+                    for (double v : {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev}) rw.number(v);
+                    rw.end_row();
+                }
                 rw.begin_row();
                 rw.number(r.md / lu);
+                if (spec.given) rw.text("");
                 rw.text("TOTAL");
-                for (int comp = 0; comp < 6; ++comp) rw.number(b.raw.total[comp][j]);
+                for (double v : {r.cov.nn, r.cov.ee, r.cov.vv, r.cov.ne, r.cov.nv, r.cov.ev}) rw.number(v);
                 rw.end_row();
                 continue;
             }
             rw.begin_row();
             io::write_station_cells(rw, r, lu, true);
+            if (spec.given) rw.text(std::to_string(r.leg + 1));
             rw.text(ValidityCheck::names(vf));
             rw.end_row();
         }
@@ -209,8 +267,14 @@ int execute(const RunOptions& o, Context& ctx) {
 void add_run_command(CLI::App& app, Context& ctx) {
     auto o = std::make_shared<RunOptions>();
     auto* cmd = app.add_subcommand("run", "Propagate an IPM along a survey and write the covariance table");
-    cmd->add_option("--model,-m", o->model, "Model file: IPM YAML, ISCWSA JSON (.json) or COMPASS (.ipm)")->required();
-    cmd->add_option("--survey,-s", o->survey, "Survey CSV (md, inc, azi[, tvd, time_s]); - for stdin")->required();
+    cmd->add_option("--model,-m", o->model, "Model file: IPM YAML, ISCWSA JSON (.json) or COMPASS (.ipm)");
+    cmd->add_option("--program", o->program,
+                    "Survey program YAML: legs (a model per MD range), well parameters, tie-on "
+                    "(docs/survey-program.md); instead of --model");
+    cmd->add_option("--leg", o->legs,
+                    "A leg of a survey program, MODEL:TO_MD (inclusive, survey depth unit) or "
+                    "MODEL:end; repeat in order down the hole; instead of --model");
+    cmd->add_option("--survey,-s", o->survey, "Survey CSV (md, inc, azi[, tvd, time_s]); - for stdin (default: the program's survey)");
     cmd->add_option("--sigma", o->sigma, "Scale K of the reported sigmas and semi-axes (covariances stay 1 sigma)")->capture_default_str();
     add_format_output_options(*cmd, o->format, o->output);
     cmd->add_flag("--strict", o->strict,

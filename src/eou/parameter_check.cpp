@@ -56,7 +56,8 @@ bool inside(const Param& p, double v) {
 
 } // namespace
 
-void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model) {
+void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model,
+                      const WellParameters* program, const std::string& program_source) {
     for (const Param& p : kParams) {
         const std::optional<double>* v = &(cli.*p.member);
         SourceLocation where{"", 0, 0, p.option};
@@ -65,6 +66,11 @@ void check_parameters(const WellParameters& cli, const Survey& survey, const Too
             v = &(survey.params.*p.member);
             where = {survey.source, 0, 0, p.key};
             from = std::string("(from '# ") + p.key + ":' in the survey)";
+        }
+        if (!*v && program) {
+            v = &(program->*p.member);
+            where = {program_source, 0, 0, std::string("well.") + p.key};
+            from = std::string("(from well.") + p.key + " in the survey program)";
         }
         if (!*v) {
             v = &(model.parameters.well.*p.member);

@@ -8,6 +8,8 @@
 #include "eou/model.hpp"
 #include "eou/survey.hpp"
 
+#include <string>
+
 namespace eou {
 
 // `cli`, `survey` (its params, source and metadata lines) and `model` are the three layers in
@@ -15,6 +17,10 @@ namespace eou {
 // of the first resolved value that breaks a rule. Also checks the model's own numeric
 // parameters that the readers of the three model formats share (inclination range, vertical
 // limit, gyro running speed, stop and station times, noise-reduction factor, earth rate).
-void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model);
+// `program` (optional) is a survey program's well block, between the survey and the model;
+// `program_source` names its file.
+void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model,
+                      const WellParameters* program = nullptr,
+                      const std::string& program_source = "");
 
 } // namespace eou

@@ -60,6 +60,13 @@ bool Propagator::Impl::next(Block& block) {
             apply_carry(pl, first, count);
         else
             apply_active_range(pl, count);
+        if (first + count > options.measured_count) {
+            for (std::size_t j = options.measured_count > first ? options.measured_count - first : 0;
+                 j < count; ++j) {
+                wd[j] = q[0][j] = q[1][j] = q[2][j] = 0;
+                tau[j] = 0;
+            }
+        }
         double* out[kComponents];
         if (options.per_term)
             for (int c = 0; c < kComponents; ++c) out[c] = per_term[t * kComponents + c].data();
@@ -120,6 +127,21 @@ void Propagator::push(const WellGeometry& more) { impl_->push(more); }
 
 void Propagator::finish() { impl_->complete = true; }
 
+void Propagator::finish(std::size_t measured_count) {
+    impl_->options.measured_count = measured_count;
+    impl_->complete = true;
+}
+
+bool term_is_single_vector(const ErrorTerm& t) {
+    if (t.propagation == Propagation::Random) return false;
+    if (t.weighting == Weighting::XCLH || t.weighting == Weighting::XCLA) return false;
+    if (weighting_is_recurrence(t.weighting)) {
+        // Random-walk terms are split by section, and the exact form is not one vector.
+        return t.recurrence.type != RecurrenceType::RandomWalk;
+    }
+    return t.carry != Carry::InitOnly;
+}
+
 Propagator::~Propagator() = default;
 
 const std::vector<const ErrorTerm*>& Propagator::terms() const { return impl_->terms; }
@@ -131,6 +153,52 @@ bool Propagator::has_term_vector(std::size_t t) const {
 }
 
 const std::vector<std::string>& Propagator::warnings() const { return impl_->warnings; }
+
+void Propagator::start_vector(std::size_t t, const std::array<double, 3>& v) {
+    if (t >= impl_->plans.size() || !Impl::single_vector(impl_->plans[t]) || impl_->cursor > 0)
+        throw InternalError("Propagator::start_vector on a term without one vector or after next()");
+    for (int c = 0; c < 3; ++c) impl_->plans[t].s[c] = v[static_cast<std::size_t>(c)];
+}
+
+// The state after the last station equals the covariance of one more station with zero weights
+// (docs/error-model.md §2.7): R and XCL their sums, S/W/G the outer product of the running sum,
+// section-split terms the finished sections plus the open one, exact random walk §4.8 at Q = G.
+CarriedTerm Propagator::carried(std::size_t t) const {
+    const Plan& pl = impl_->plans.at(t);
+    const double* a = pl.acc;
+    CarriedTerm c;
+    double add[6] = {0, 0, 0, 0, 0, 0};
+    if (pl.exact_rw) {
+        const double* G = pl.rw_g;
+        const double* H = pl.rw_h;
+        const double* M = pl.rw_m;
+        const double s0 = pl.rw_s0;
+        add[0] = s0 * G[0] * G[0] - 2 * G[0] * H[0] + M[0];
+        add[1] = s0 * G[1] * G[1] - 2 * G[1] * H[1] + M[1];
+        add[2] = s0 * G[2] * G[2] - 2 * G[2] * H[2] + M[2];
+        add[3] = s0 * G[0] * G[1] - G[0] * H[1] - H[0] * G[1] + M[3];
+        add[4] = s0 * G[0] * G[2] - G[0] * H[2] - H[0] * G[2] + M[4];
+        add[5] = s0 * G[1] * G[2] - G[1] * H[2] - H[1] * G[2] + M[5];
+    } else if (pl.mode != Propagation::Random && !pl.random_including_k) {
+        const double* s = pl.s;
+        add[0] = s[0] * s[0];
+        add[1] = s[1] * s[1];
+        add[2] = s[2] * s[2];
+        add[3] = s[0] * s[1];
+        add[4] = s[0] * s[2];
+        add[5] = s[1] * s[2];
+        if (Impl::single_vector(pl)) {
+            c.vec = {s[0], s[1], s[2]};
+            c.has_vec = true;
+        }
+    }
+    // Single-vector terms never add into acc, so their carried covariance is exactly s sᵀ.
+    const bool own = Impl::single_vector(pl);
+    c.cov = {own ? add[0] : a[0] + add[0], own ? add[1] : a[1] + add[1],
+             own ? add[2] : a[2] + add[2], own ? add[3] : a[3] + add[3],
+             own ? add[4] : a[4] + add[4], own ? add[5] : a[5] + add[5]};
+    return c;
+}
 
 std::vector<double> gyro_accumulated_weight(const ToolModel& model, const ErrorTerm& term,
                                             const WellGeometry& well, const TimeBase& time) {

@@ -85,6 +85,19 @@ struct PropagationOptions {
     // (S/W/G propagation without section splitting or exact random walk), so that callers can
     // form cross-well covariances of globally correlated terms (eou overlap). Off: no cost.
     bool term_vectors = false;
+    // Stations at index >= measured_count carry no error of their own (zero weights): a leg of
+    // a survey program is propagated over its stations plus the first station of the next leg,
+    // whose interval completes the F term of the leg's last station (docs/error-model.md §1.5).
+    std::size_t measured_count = static_cast<std::size_t>(-1);
+};
+
+// What a term has accumulated once every station of a leg is processed: the constant it adds
+// to every later station of the well (docs/error-model.md §2.5, §2.7). `vec` is the running sum
+// of e (S/W/G single-vector terms; has_vec false otherwise).
+struct CarriedTerm {
+    Cov6 cov;
+    std::array<double, 3> vec{0, 0, 0};
+    bool has_vec = false;
 };
 
 // Streaming propagator: computes the covariance block by block (stations in order). The
@@ -104,6 +117,9 @@ public:
                PropagationOptions options, Streaming);
     void push(const WellGeometry& more);
     void finish();
+    // finish(), and stations at index >= measured_count (counted from this propagator's station
+    // 0) carry no error (PropagationOptions::measured_count): the end of a survey-program leg.
+    void finish(std::size_t measured_count);
     ~Propagator();
     Propagator(const Propagator&) = delete;
     Propagator& operator=(const Propagator&) = delete;
@@ -132,6 +148,13 @@ public:
     // Computes the next block; false when every station has been produced.
     bool next(Block& block);
 
+    // Survey programs (docs/error-model.md §2.5): the running vector of a W/G term starts from
+    // the sum of e over the earlier legs of the well, so that one physical error seen by several
+    // tools stays one source. Only for single-vector terms (has_term_vector), before next().
+    void start_vector(std::size_t t, const std::array<double, 3>& v);
+    // After next() has returned false: term t's contribution to every later station.
+    CarriedTerm carried(std::size_t t) const;
+
     // Warnings collected so far (e.g. formula values replaced by 0 at singular stations).
     const std::vector<std::string>& warnings() const;
 
@@ -153,6 +176,11 @@ struct PropagationResult {
 // stationary stations. Throws ModelError when no time source is available.
 std::vector<double> gyro_accumulated_weight(const ToolModel& model, const ErrorTerm& term,
                                             const WellGeometry& well, const TimeBase& time = {});
+
+// True when the term's covariance is e eᵀ of one running vector (S/W/G
+// propagation without section splitting or exact random walk): what Propagator::has_term_vector
+// says once constructed.
+bool term_is_single_vector(const ErrorTerm& term);
 
 // Runs a Propagator to the end and collects the tables.
 PropagationResult propagate(const ToolModel& model, const WellGeometry& well,

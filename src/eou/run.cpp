@@ -2,13 +2,21 @@
 #include "eou/run.hpp"
 
 #include "eou/error.hpp"
+#include "eou/leg_runner.hpp"
 #include "eou/well.hpp"
 
+#include <cmath>
 #include <optional>
+
+#include "eou/parameter_check.hpp"
 
 namespace eou {
 
 namespace {
+
+std::string io_number(double v) {
+    return std::isinf(v) ? std::string("end") : std::to_string(v);
+}
 
 constexpr std::size_t kStreamChunk = 1 << 16; // stations read per chunk when streaming
 
@@ -41,6 +49,7 @@ struct StationWindow {
 } // namespace
 
 struct WellRun::Impl {
+    WellTools tools;
     const ToolModel &model;
     RunSettings settings;
     WarningSink sink;
@@ -54,14 +63,69 @@ struct WellRun::Impl {
     Positions positions;
     Survey chunk;
     StationWindow window;
-    std::optional<Propagator> prop;
+    std::optional<Propagator> prop;  // one model
+    std::optional<LegRunner> legs;   // a survey program
     std::size_t produced = 0;
     bool ended = false;
 
+    static WellPreparer::ProgramLayer layer(const WellTools &t) {
+        WellPreparer::ProgramLayer l;
+        if (t.program) {
+            l.well = &t.well;
+            l.source = t.well_source;
+        }
+        l.north0 = t.tie_on.north;
+        l.east0 = t.tie_on.east;
+        l.tvd0 = t.tie_on.tvd;
+        return l;
+    }
+
     Impl(const WellTools &t, const Survey &header, const RunSettings &s, WarningSink w)
-        : model(*t.model), settings(s), sink(std::move(w)),
+        : tools(checked(t)), model(tools.first_model()), settings(s), sink(std::move(w)),
           source_name(s.source_name.empty() ? header.source : s.source_name),
-          prep(*t.model, header, s.cli, s.method) {}
+          prep(model, header, s.cli, s.method, layer(tools)) {
+        // Every leg's model is checked as the first one is (parameter_check.hpp).
+        for (std::size_t l = 1; l < tools.legs.size(); ++l)
+            check_parameters(s.cli, header, *tools.legs[l].model,
+                             tools.program ? &tools.well : nullptr, tools.well_source);
+    }
+
+    static const WellTools &checked(const WellTools &t) {
+        if (t.legs.empty()) throw InternalError("WellTools without a tool model");
+        for (std::size_t l = 0; l < t.legs.size(); ++l) {
+            if (!t.legs[l].model) throw InternalError("WellTools leg without a model");
+            if (l > 0 && !(t.legs[l].to_md > t.legs[l - 1].to_md))
+                throw InputError(t.legs[l].where,
+                                 "leg " + std::to_string(l + 1) + " ends at MD " +
+                                     io_number(t.legs[l].to_md) + " m, not below leg " +
+                                     std::to_string(l) + " (MD " + io_number(t.legs[l - 1].to_md) +
+                                     " m); expected to_md strictly increasing from leg to leg");
+        }
+        return t;
+    }
+
+    bool multi() const { return legs.has_value(); }
+
+    void make_engine(const WellGeometry &first, bool streaming) {
+        if (tools.program || tools.legs.size() > 1) {
+            const Survey *sv = survey;
+            legs.emplace(tools, prep.explicit_params(), settings.propagation, source_name,
+                         [this, sv](std::size_t k) -> int {
+                             if (sv) return sv->line_of(k);
+                             const std::size_t i = k - window.base;
+                             return k >= window.base && i < window.line.size() ? window.line[i] : 0;
+                         });
+            legs->push(first);
+            if (!streaming || source->done()) legs->finish();
+            return;
+        }
+        if (streaming) {
+            prop.emplace(model, first, prep.params(), settings.propagation, Propagator::Streaming{});
+            if (source->done()) prop->finish();
+        } else {
+            prop.emplace(model, first, prep.params(), settings.propagation);
+        }
+    }
 
     void warn(const std::string &w) {
         warnings.push_back(w);
@@ -84,15 +148,15 @@ struct WellRun::Impl {
     // The next raw block, reading more of the source as the propagator needs it.
     bool next_raw(Propagator::Block &b) {
         for (;;) {
-            if (prop->next(b))
+            if (multi() ? legs->next(b) : prop->next(b))
                 return true;
             if (!source || source->done())
                 return false;
             window.drop_before(produced);
             if (read_chunk() > 0)
-                prop->push(geometry);
+                multi() ? legs->push(geometry) : prop->push(geometry);
             if (source->done())
-                prop->finish();
+                multi() ? legs->finish() : prop->finish();
         }
     }
 
@@ -124,7 +188,7 @@ struct WellRun::Impl {
         ended = true;
         for (const auto &w : prep.finish_warnings())
             warn(w);
-        for (const auto &w : prop->warnings())
+        for (const auto &w : multi() ? legs->warnings() : prop->warnings())
             warn(w);
     }
 };
@@ -139,7 +203,7 @@ WellRun::WellRun(const WellTools &tools, const Survey &survey, const RunSettings
     m.prep.add(survey, m.geometry, m.positions);
     for (const auto &w : m.prep.start_warnings())
         m.warn(w);
-    m.prop.emplace(m.model, m.geometry, m.prep.params(), settings.propagation);
+    m.make_engine(m.geometry, false);
 }
 
 WellRun::WellRun(const WellTools &tools, StationSource &source, const RunSettings &settings,
@@ -150,10 +214,7 @@ WellRun::WellRun(const WellTools &tools, StationSource &source, const RunSetting
     m.read_chunk();
     for (const auto &w : m.prep.start_warnings())
         m.warn(w);
-    m.prop.emplace(m.model, m.geometry, m.prep.params(), settings.propagation,
-                   Propagator::Streaming{});
-    if (source.done())
-        m.prop->finish();
+    m.make_engine(m.geometry, true);
 }
 
 WellRun::~WellRun() = default;
@@ -165,10 +226,16 @@ double WellRun::azimuth_offset() const {
     return impl_->prep.azimuth_offset();
 }
 const std::vector<const ErrorTerm *> &WellRun::terms() const {
-    return impl_->prop->terms();
+    return impl_->multi() ? impl_->legs->terms() : impl_->prop->terms();
+}
+std::size_t WellRun::term_leg(std::size_t t) const {
+    return impl_->multi() ? impl_->legs->term_leg(t) : 0;
 }
 bool WellRun::has_term_vector(std::size_t t) const {
-    return impl_->prop->has_term_vector(t);
+    return impl_->multi() ? impl_->legs->has_term_vector(t) : impl_->prop->has_term_vector(t);
+}
+const WellTools &WellRun::tools() const {
+    return impl_->tools;
 }
 const std::vector<std::string> &WellRun::warnings() const {
     return impl_->warnings;
@@ -186,10 +253,21 @@ bool WellRun::next(Block &b) {
     b.rows.resize(raw.count);
     const double k = m.settings.sigma;
     const char *what = m.settings.covariance_name.c_str();
+    const std::size_t leg = m.multi() ? m.legs->leg() : 0;
+    const TieOn &tie = m.tools.tie_on;
     for (std::size_t j = 0; j < raw.count; ++j) {
         StationRow &r = b.rows[j];
         m.fill(r, raw.first + j);
+        r.leg = leg;
         r.cov = raw.total_at(j);
+        if (tie.has_cov) {
+            r.cov.nn += tie.cov.nn;
+            r.cov.ee += tie.cov.ee;
+            r.cov.vv += tie.cov.vv;
+            r.cov.ne += tie.cov.ne;
+            r.cov.nv += tie.cov.nv;
+            r.cov.ev += tie.cov.ev;
+        }
         require_finite(r.cov, m.source_name, r.line, r.md, r.inc, what);
         r.k_sigma = derive(r.cov, k, m.settings.ellipsoid);
     }

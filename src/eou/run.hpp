@@ -16,19 +16,43 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace eou {
 
-// What measured the well. Today one tool model for every station. Callers pass this value, never
-// a loose model, so that a survey program (ordered legs, each a model over an MD range) can take
-// its place without changing them.
-struct WellTools {
+// One leg of a survey program: the stations a tool run measured (docs/survey-program.md §1).
+// Station k >= 1 belongs to the first leg whose to_md >= MD_k; station 0 is the tie-on.
+struct ToolLeg {
     const ToolModel* model = nullptr; // not owned; must outlive the run
+    double to_md = std::numeric_limits<double>::infinity(); // m, inclusive; inf: to the end
+    std::string name;                 // for headers and messages (may be empty)
+    SourceLocation where;             // where the leg was defined (program file line, --leg)
+};
+
+// Where the survey starts (docs/error-model.md §1.5): position of the tie-on station and the
+// covariance C_tie of that position, added to every station (1σ, m²).
+struct TieOn {
+    std::optional<double> north, east, tvd; // m; unset: 0, 0 and the TVD rule of the survey
+    Cov6 cov;
+    bool has_cov = false;
+};
+
+// What measured the well: one tool model for every station, or a survey program (ordered legs,
+// each a model over an MD range; docs/survey-program.md). Callers pass this value, never a loose
+// model.
+struct WellTools {
+    std::vector<ToolLeg> legs;
+    bool program = false;      // given as a program (--program/--leg): rows carry their leg
+    WellParameters well;       // the program's well: block (below the survey, above the models)
+    std::string well_source;   // the program file, for messages about `well`
+    TieOn tie_on;
     WellTools() = default;
-    explicit WellTools(const ToolModel& m) : model(&m) {}
+    explicit WellTools(const ToolModel& m) { legs.push_back({&m, std::numeric_limits<double>::infinity(), "", {}}); }
+    const ToolModel& first_model() const { return *legs.front().model; }
 };
 
 struct RunSettings {
@@ -70,8 +94,15 @@ public:
 
     const WellParameters& params() const;    // resolved (CLI > survey > model)
     double azimuth_offset() const;           // rad, true = survey + offset
+    // The error sources of the rows: one per enabled term of the model; for a program with
+    // several legs, R and S terms once per leg and W and G terms once per well (their vectors
+    // summed over the legs, docs/survey-program.md §2). term_leg(t): the leg of source t, or
+    // kWholeWell.
     const std::vector<const ErrorTerm*>& terms() const;
+    static constexpr std::size_t kWholeWell = static_cast<std::size_t>(-1);
+    std::size_t term_leg(std::size_t t) const;
     bool has_term_vector(std::size_t t) const;
+    const WellTools& tools() const;
 
     struct Block {
         std::vector<StationRow> rows; // this block's stations (storage reused between blocks)

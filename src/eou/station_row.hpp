@@ -30,6 +30,7 @@ StationUncertainty derive(const Cov6& c, double k, bool with_ellipsoid = true);
 // One station of a well run: the survey station, its position, covariance and derived values.
 struct StationRow {
     std::size_t index = 0;                          // station number, 0 = tie-on
+    std::size_t leg = 0;                            // survey-program leg (0 for one model)
     int line = 0;                                   // source line (0 when unknown)
     double md = 0, inc = 0, azi = 0;                // m, rad (azimuth as surveyed)
     double north = 0, east = 0, tvd = 0;            // m, relative to the tie-on (tvd absolute)

@@ -71,8 +71,9 @@ struct Positions {
 // Positions station by station (streaming form of compute_positions, bit-identical to it).
 class PositionIntegrator {
 public:
-    explicit PositionIntegrator(PositionMethod method, double tvd0 = 0.0)
-        : method_(method), tvd_(tvd0) {}
+    explicit PositionIntegrator(PositionMethod method, double tvd0 = 0.0, double north0 = 0.0,
+                                double east0 = 0.0)
+        : method_(method), north_(north0), east_(east0), tvd_(tvd0) {}
     // Adds the next station (md m, inc and true azimuth rad) and returns its position.
     void add(double md, double inc, double azi_true, double& north, double& east, double& tvd);
 

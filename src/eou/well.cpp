@@ -24,11 +24,19 @@ constexpr double kLongCourse = 30.48; // m
 
 WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
                            PositionMethod method)
-    : model_(model), source_(header.source), method_(method) {
-    check_parameters(cli, header, model); // whatever layer each value comes from
+    : WellPreparer(model, header, cli, method, ProgramLayer{}) {}
+
+WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
+                           PositionMethod method, const ProgramLayer& program)
+    : model_(model), source_(header.source), method_(method), north0_(program.north0),
+      east0_(program.east0), tvd0_(program.tvd0) {
+    // whatever layer each value comes from
+    check_parameters(cli, header, model, program.well, program.source);
     params_ = cli;
     params_.fill_from(header.params);
+    if (program.well) params_.fill_from(*program.well);
     resolve_magnetic_reference(params_); // explicit values win; before the model's defaults
+    explicit_ = params_;
     params_.fill_from(model.parameters.well);
     azimuth_offset_ = azimuth_offset_to_true(header, params_);
 }
@@ -47,13 +55,15 @@ void WellPreparer::add(const Survey& chunk, WellGeometry& g, Positions& pos) {
         double tvd0 = 0.0;
         if (has_tvd) {
             tvd0 = chunk.tvd[0];
+        } else if (tvd0_) {
+            tvd0 = *tvd0_;
         } else if (chunk.md[0] != 0.0) {
             tvd0 = chunk.md[0];
             start_warnings_.push_back(source_ + ": the tie-on is at MD " + std::to_string(chunk.md[0]) +
                                       " m and no TVD column is given; its TVD is taken equal to "
                                       "its MD (vertical above the tie-on)");
         }
-        integ_.emplace(method_, tvd0);
+        integ_.emplace(method_, tvd0, north0_.value_or(0.0), east0_.value_or(0.0));
     }
     pos.north.resize(n);
     pos.east.resize(n);

@@ -32,8 +32,21 @@ class WellPreparer {
 public:
     WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
                  PositionMethod method);
+    // A survey program (docs/survey-program.md §3): `program` is the program's well block
+    // (precedence below the survey, above the model; `program_source` names it in messages) and
+    // the tie-on position, when given, places station 0 (north, east, TVD in m).
+    struct ProgramLayer {
+        const WellParameters* well = nullptr;
+        std::string source;
+        std::optional<double> north0, east0, tvd0;
+    };
+    WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
+                 PositionMethod method, const ProgramLayer& program);
 
     const WellParameters& params() const { return params_; }
+    // The resolved parameters before the model's defaults are filled in (for legs whose own
+    // model supplies them).
+    const WellParameters& explicit_params() const { return explicit_; }
     double azimuth_offset() const { return azimuth_offset_; }
 
     // Converts the next chunk; `geometry` and `positions` are overwritten with its stations.
@@ -49,7 +62,8 @@ private:
     const ToolModel& model_;
     std::string source_;
     PositionMethod method_;
-    WellParameters params_;
+    WellParameters params_, explicit_;
+    std::optional<double> north0_, east0_, tvd0_;
     double azimuth_offset_ = 0;
     std::optional<PositionIntegrator> integ_;
     std::vector<std::string> start_warnings_;

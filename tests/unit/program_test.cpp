@@ -1,0 +1,408 @@
+// Survey programs (docs/survey-program.md): legs of one well propagated as R per station, S per
+// leg, W and G per well (docs/error-model.md §1.5, §2.5).
+//
+// Checks, all against something computed independently of the leg machinery:
+// - a one-leg program is bit-identical to the plain one-model run;
+// - two legs of the same model reproduce the single-leg R, W and G terms (the sources are the
+//   same) and reset S: C_S = (v - v2)(v - v2)ᵀ + v2 v2ᵀ, with v the single-leg vector and v2 the
+//   vector of a one-model run whose tie-on is the last station of leg 1;
+// - a Monte Carlo of the error sources themselves (the measurements perturbed, positions by the
+//   balanced-tangential sum whose derivatives the engine uses) matches the analytic covariance
+//   within its sampling error at a station of each of three legs;
+// - streaming (chunks) and in-memory runs of a program give the same bits;
+// - bad programs are refused with the leg and line.
+#include "test_util.hpp"
+
+#include "eou/error.hpp"
+#include "eou/io/compass_ipm.hpp"
+#include "eou/io/program_yaml.hpp"
+#include "eou/io/survey_csv.hpp"
+#include "eou/io/table.hpp"
+#include "eou/run.hpp"
+#include "eou/units.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <random>
+
+namespace {
+
+using eou::test::source_path;
+constexpr double kDeg = eou::units::kDeg;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+eou::Survey read_survey(const std::string &rel) {
+    return eou::io::read_survey_csv_file(source_path(rel), std::cin).survey;
+}
+
+eou::ToolModel model(const std::string &rel) { return eou::io::load_model_file(source_path(rel)); }
+
+eou::WellTools program(std::vector<std::pair<const eou::ToolModel *, double>> legs) {
+    eou::WellTools t;
+    t.program = true;
+    for (auto &[m, to] : legs) t.legs.push_back({m, to, "", {}});
+    return t;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::array<double, 6> arr(const eou::Cov6 &c) { return {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev}; }
+
+// Per-term covariances and vectors at every station of a run, by source.
+struct PerTerm {
+    std::vector<std::string> code;
+    std::vector<std::size_t> leg;
+    std::vector<std::vector<std::array<double, 6>>> cov; // [source][station]
+    std::vector<std::vector<std::array<double, 3>>> vec; // [source][station], when has_vec
+    std::vector<bool> has_vec;
+    std::vector<eou::Cov6> total;
+};
+
+PerTerm per_term(const eou::WellTools &tools, const eou::Survey &s) {
+    eou::RunSettings rs;
+    rs.propagation.per_term = true;
+    rs.propagation.term_vectors = true;
+    eou::WellRun run(tools, s, rs);
+    PerTerm p;
+    for (std::size_t t = 0; t < run.terms().size(); ++t) {
+        p.code.push_back(run.terms()[t]->code);
+        p.leg.push_back(run.term_leg(t));
+        p.has_vec.push_back(run.has_term_vector(t));
+    }
+    p.cov.resize(p.code.size());
+    p.vec.resize(p.code.size());
+    eou::WellRun::Block b;
+    while (run.next(b)) {
+        for (std::size_t j = 0; j < b.rows.size(); ++j) {
+            p.total.push_back(b.rows[j].cov);
+            for (std::size_t t = 0; t < p.code.size(); ++t) {
+                std::array<double, 6> c;
+                for (int k = 0; k < 6; ++k) c[k] = b.raw.per_term[t][k][j];
+                p.cov[t].push_back(c);
+                std::array<double, 3> v{0, 0, 0};
+                if (p.has_vec[t] && b.raw.term_vector[t][0])
+                    for (int k = 0; k < 3; ++k) v[k] = b.raw.term_vector[t][k][j];
+                p.vec[t].push_back(v);
+            }
+        }
+    }
+    return p;
+}
+
+void expect_close(const std::array<double, 6> &a, const std::array<double, 6> &b, double rel,
+                  const std::string &what) {
+    double scale = 0;
+    for (int k = 0; k < 3; ++k) scale = std::max(scale, std::fabs(b[k]));
+    for (int k = 0; k < 6; ++k)
+        EXPECT_NEAR(a[k], b[k], rel * scale + 1e-300) << what << " component " << k;
+}
+
+TEST(SurveyProgram, OneLegProgramIsBitIdenticalToTheOneModelRun) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto s = read_survey("surveys/iscwsa-1.csv");
+    eou::RunSettings rs;
+    const auto plain = eou::run_well(eou::WellTools(m), s, rs);
+    const auto prog = eou::run_well(program({{&m, kInf}}), s, rs);
+    ASSERT_EQ(plain.rows.size(), prog.rows.size());
+    for (std::size_t k = 0; k < plain.rows.size(); ++k) {
+        const auto a = arr(plain.rows[k].cov), b = arr(prog.rows[k].cov);
+        for (int c = 0; c < 6; ++c) ASSERT_TRUE(same_bits(a[c], b[c])) << "station " << k;
+        EXPECT_EQ(prog.rows[k].leg, 0u);
+    }
+}
+
+// ISCWSA well #1 with Rev 5 split at MD 2400 m (inclined, inside the build): leg 2's tie-on is
+// the station at 2400 m.
+TEST(SurveyProgram, TwoLegsOfOneModelKeepRWGAndResetS) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto s = read_survey("surveys/iscwsa-1.csv");
+    std::size_t split = 0;
+    while (s.md[split] < 2400.0) ++split;
+    ASSERT_DOUBLE_EQ(s.md[split], 2400.0);
+    const PerTerm one = per_term(eou::WellTools(m), s);
+    const PerTerm two = per_term(program({{&m, 2400.0}, {&m, kInf}}), s);
+    // The run of leg 2's stations alone, tied on at 2400 m with its TVD (same Jacobians below).
+    eou::Survey sub;
+    sub.source = s.source;
+    sub.params = s.params;
+    sub.azimuth_reference = s.azimuth_reference;
+    {
+        eou::RunSettings rs;
+        const auto full = eou::run_well(eou::WellTools(m), s, rs);
+        for (std::size_t k = split; k < s.size(); ++k) {
+            sub.md.push_back(s.md[k]);
+            sub.inc.push_back(s.inc[k]);
+            sub.azi.push_back(s.azi[k]);
+            sub.tvd.push_back(full.rows[k].tvd);
+        }
+    }
+    const PerTerm tail = per_term(eou::WellTools(m), sub);
+
+    const std::size_t n = s.size();
+    ASSERT_EQ(two.total.size(), n);
+    std::size_t checked_s = 0;
+    for (std::size_t t = 0; t < one.code.size(); ++t) {
+        const std::string &code = one.code[t];
+        const auto prop = m.terms[t].propagation;
+        // Sources of this code in the two-leg run.
+        std::vector<std::size_t> src;
+        for (std::size_t u = 0; u < two.code.size(); ++u)
+            if (two.code[u] == code) src.push_back(u);
+        for (std::size_t k : {split - 10, split, split + 1, split + 25, n - 1}) {
+            std::array<double, 6> sum{};
+            for (std::size_t u : src)
+                for (int c = 0; c < 6; ++c) sum[c] += two.cov[u][k][c];
+            if (prop == eou::Propagation::Systematic && k > split) {
+                // (v - v2)(v - v2)ᵀ + v2 v2ᵀ
+                const auto &v = one.vec[t][k];
+                const auto &v2 = tail.vec[t][k - split];
+                const double a[3] = {v[0] - v2[0], v[1] - v2[1], v[2] - v2[2]};
+                const std::array<double, 6> want = {
+                    a[0] * a[0] + v2[0] * v2[0], a[1] * a[1] + v2[1] * v2[1],
+                    a[2] * a[2] + v2[2] * v2[2], a[0] * a[1] + v2[0] * v2[1],
+                    a[0] * a[2] + v2[0] * v2[2], a[1] * a[2] + v2[1] * v2[2]};
+                expect_close(sum, want, 1e-9, code + " (S reset) at station " + std::to_string(k));
+                ++checked_s;
+            } else {
+                expect_close(sum, one.cov[t][k], 1e-12, code + " at station " + std::to_string(k));
+            }
+            if (prop == eou::Propagation::Well || prop == eou::Propagation::Global)
+                EXPECT_EQ(src.size(), 1u) << code << ": one source per well";
+        }
+    }
+    EXPECT_GT(checked_s, 20u);
+    // The S reset makes a difference here (else the check above proves nothing).
+    EXPECT_GT(std::fabs(two.total[n - 1].nn - one.total[n - 1].nn), 1e-3 * one.total[n - 1].nn);
+}
+
+// Monte Carlo of the sources: R per station, S per leg, W and G per well; tools A, B, A.
+TEST(SurveyProgram, MonteCarloOfTheSourcesMatchesTheAnalyticCovariance) {
+    const auto a = model("tests/data/program/mc-tool-a.yaml");
+    const auto b = model("tests/data/program/mc-tool-b.yaml");
+    eou::Survey s;
+    s.source = "synthetic";
+    const int n = 31;
+    for (int k = 0; k < n; ++k) {
+        s.md.push_back(30.0 * k);
+        s.inc.push_back((10.0 + 1.6 * k) * kDeg);
+        s.azi.push_back((20.0 + 2.0 * k) * kDeg);
+    }
+    const double legs_to[3] = {300.0, 600.0, kInf};
+    const eou::WellTools tools = program({{&a, 300.0}, {&b, 600.0}, {&a, kInf}});
+    eou::RunSettings rs;
+    rs.method = eou::PositionMethod::BalancedTangential;
+    const auto res = eou::run_well(tools, s, rs);
+
+    auto leg_of = [&](int k) { return s.md[k] <= legs_to[0] ? 0 : s.md[k] <= legs_to[1] ? 1 : 2; };
+    const eou::ToolModel *by_leg[3] = {&a, &b, &a};
+    auto sigma = [&](int leg, const char *code) {
+        for (const auto &t : by_leg[leg]->terms)
+            if (t.code == code) return t.magnitude;
+        return 0.0;
+    };
+    auto position = [&](const std::vector<double> &d, const std::vector<double> &i,
+                        const std::vector<double> &z, int upto) {
+        std::array<double, 3> r{0, 0, 0};
+        for (int k = 1; k <= upto; ++k) {
+            const double h = 0.5 * (d[k] - d[k - 1]);
+            r[0] += h * (std::sin(i[k - 1]) * std::cos(z[k - 1]) + std::sin(i[k]) * std::cos(z[k]));
+            r[1] += h * (std::sin(i[k - 1]) * std::sin(z[k - 1]) + std::sin(i[k]) * std::sin(z[k]));
+            r[2] += h * (std::cos(i[k - 1]) + std::cos(i[k]));
+        }
+        return r;
+    };
+    const int probe[3] = {7, 16, 30}; // one station in each leg
+    const double lambda = 1e-5;       // small perturbations: the linear model is exact to O(λ)
+    std::mt19937_64 rng(20261217);
+    std::normal_distribution<double> z01;
+    const int samples = 40000;
+    double m2[3][3][3] = {}; // [probe][i][j]
+    std::vector<double> d(n), inc(n), azi(n);
+    for (int it = 0; it < samples; ++it) {
+        const double es[3] = {z01(rng), z01(rng), z01(rng)}; // T-S per leg
+        const double ew = z01(rng), eg = z01(rng);          // T-W, T-G per well
+        for (int k = 0; k < n; ++k) {
+            d[k] = s.md[k];
+            inc[k] = s.inc[k];
+            azi[k] = s.azi[k];
+            if (k == 0) continue; // the tie-on carries no error
+            const int l = leg_of(k);
+            d[k] += lambda * (sigma(l, "T-R") * z01(rng) + sigma(l, "T-G") * s.md[k] * eg);
+            inc[k] += lambda * sigma(l, "T-S") * es[l];
+            azi[k] += lambda * sigma(l, "T-W") * ew;
+        }
+        for (int p = 0; p < 3; ++p) {
+            const auto r1 = position(d, inc, azi, probe[p]);
+            const auto r0 = position(s.md, s.inc, s.azi, probe[p]);
+            double e[3];
+            for (int c = 0; c < 3; ++c) e[c] = (r1[c] - r0[c]) / lambda;
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) m2[p][i][j] += e[i] * e[j];
+        }
+    }
+    for (int p = 0; p < 3; ++p) {
+        const eou::Cov6 &c = res.rows[probe[p]].cov;
+        const double an[3][3] = {{c.nn, c.ne, c.nv}, {c.ne, c.ee, c.ev}, {c.nv, c.ev, c.vv}};
+        for (int i = 0; i < 3; ++i)
+            for (int j = i; j < 3; ++j) {
+                const double mc = m2[p][i][j] / samples;
+                // Standard error of a sample covariance of normal variables.
+                const double se = std::sqrt((an[i][i] * an[j][j] + an[i][j] * an[i][j]) / samples);
+                EXPECT_NEAR(mc, an[i][j], 4.5 * se)
+                    << "station " << probe[p] << " (leg " << leg_of(probe[p]) + 1 << ") component "
+                    << i << j;
+            }
+    }
+}
+
+TEST(SurveyProgram, StreamingAndInMemoryGiveTheSameBits) {
+    // 200,001 stations: several 65,536-station chunks, legs ending inside and at chunk edges.
+    const auto m4 = model("models/iscwsa-mwd-rev4.yaml");
+    const auto m5 = model("models/iscwsa-mwd-rev5.yaml");
+    std::string csv = "# latitude_deg: 60\n# btotal_nT: 50000\n# dip_deg: 72\n# declination_deg: 0\n"
+                      "md,inc,azi\n";
+    eou::Survey s;
+    for (int k = 0; k <= 200000; ++k) {
+        const double md = 10.0 * k, inc = k == 0 ? 0.0 : 30.0 + 20.0 * std::sin(k * 1e-3);
+        const double azi = std::fmod(40.0 + 0.01 * k, 360.0);
+        csv += eou::io::number_text(md, 17) + "," + eou::io::number_text(inc, 17) + "," +
+               eou::io::number_text(azi, 17) + "\n";
+    }
+    const std::string path = eou::test::scratch_dir() + "long.csv";
+    eou::test::write_file(path, csv);
+    const eou::Survey whole = eou::io::read_survey_csv_file(path, std::cin).survey;
+    const eou::WellTools tools =
+        program({{&m5, 655360.0}, {&m4, 655370.0}, {&m5, 1310700.0}, {&m4, kInf}});
+    eou::RunSettings rs;
+    const auto mem = eou::run_well(tools, whole, rs);
+
+    eou::io::SurveyCsvFile file(path, std::cin, {});
+    struct Src : eou::StationSource {
+        eou::io::SurveyCsvFile &f;
+        explicit Src(eou::io::SurveyCsvFile &x) : f(x) {}
+        const eou::Survey &header() const override { return f.reader().header(); }
+        std::size_t read(eou::Survey &c, std::size_t max) override { return f.reader().read(c, max); }
+        bool done() const override { return f.reader().done(); }
+    } src(file);
+    eou::WellRun run(tools, src, rs);
+    eou::WellRun::Block b;
+    std::size_t k = 0;
+    while (run.next(b))
+        for (const auto &r : b.rows) {
+            ASSERT_LT(k, mem.rows.size());
+            const auto x = arr(r.cov), y = arr(mem.rows[k].cov);
+            for (int c = 0; c < 6; ++c) ASSERT_TRUE(same_bits(x[c], y[c])) << "station " << k;
+            ASSERT_EQ(r.leg, mem.rows[k].leg);
+            ++k;
+        }
+    EXPECT_EQ(k, mem.rows.size());
+    EXPECT_EQ(mem.rows[65536].leg, 0u);
+    EXPECT_EQ(mem.rows[65537].leg, 1u);
+    EXPECT_EQ(mem.rows[65538].leg, 2u);
+    EXPECT_EQ(mem.rows.back().leg, 3u);
+}
+
+TEST(SurveyProgram, TieOnCovarianceIsAddedAndThePositionPlacesStationZero) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto s = read_survey("surveys/iscwsa-1.csv");
+    eou::RunSettings rs;
+    const auto plain = eou::run_well(eou::WellTools(m), s, rs);
+    eou::WellTools t = program({{&m, kInf}});
+    t.tie_on.north = 100.0;
+    t.tie_on.east = -50.0;
+    t.tie_on.cov = {1.0, 2.0, 0.5, 0.1, 0.0, -0.2};
+    t.tie_on.has_cov = true;
+    const auto tied = eou::run_well(t, s, rs);
+    for (std::size_t k : {std::size_t{0}, std::size_t{100}, s.size() - 1}) {
+        EXPECT_DOUBLE_EQ(tied.rows[k].cov.nn, plain.rows[k].cov.nn + 1.0);
+        EXPECT_DOUBLE_EQ(tied.rows[k].cov.ee, plain.rows[k].cov.ee + 2.0);
+        EXPECT_DOUBLE_EQ(tied.rows[k].cov.ev, plain.rows[k].cov.ev - 0.2);
+        EXPECT_NEAR(tied.rows[k].north, plain.rows[k].north + 100.0, 1e-9);
+        EXPECT_NEAR(tied.rows[k].east, plain.rows[k].east - 50.0, 1e-9);
+        EXPECT_DOUBLE_EQ(tied.rows[k].tvd, plain.rows[k].tvd);
+    }
+}
+
+void expect_input_error(const eou::WellTools &t, const eou::Survey &s, const std::string &needle) {
+    try {
+        eou::run_well(t, s, eou::RunSettings{});
+        ADD_FAILURE() << "no error; expected one containing: " << needle;
+    } catch (const eou::InputError &e) {
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+}
+
+TEST(SurveyProgram, BadLegsAreRefusedWithTheLegAndTheStation) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto s = read_survey("surveys/iscwsa-1.csv"); // 0 .. 8000 m every 30 m
+    expect_input_error(program({{&m, 1000.0}}), s, "is below the last leg of the program");
+    expect_input_error(program({{&m, 1000.0}, {&m, 1010.0}, {&m, kInf}}), s,
+                       "leg 2 (to MD 1010 m) covers no station");
+    expect_input_error(program({{&m, 1000.0}, {&m, 900.0}, {&m, kInf}}), s,
+                       "expected to_md strictly increasing");
+    expect_input_error(program({{&m, 20000.0}, {&m, kInf}}), s, "leg 2 (to MD end) covers no station");
+    // The station's line is named.
+    try {
+        eou::run_well(program({{&m, 1000.0}}), s, eou::RunSettings{});
+    } catch (const eou::InputError &e) {
+        EXPECT_EQ(e.where().line, s.line_of(34)) << e.what(); // MD 1020 m
+    }
+}
+
+TEST(SurveyProgramFile, ReadsLegsWellAndTieOnAndNamesBadKeys) {
+    const auto p = eou::io::read_program_string(
+        "program_format: 1\nname: X\nsurvey: s.csv\nwell: {latitude_deg: 60, btotal_nT: 50000}\n"
+        "tie_on: {north_m: 1, east_m: 2, tvd_m: 3, cov_m2: [1, 1, 1, 0, 0, 0]}\n"
+        "legs:\n  - {model: a.yaml, to_md: 500, name: top}\n  - {model: b.yaml, to_md: end}\n",
+        "p.yaml", "dir");
+    ASSERT_EQ(p.legs.size(), 2u);
+    EXPECT_EQ(p.legs[0].model, "dir/a.yaml");
+    EXPECT_DOUBLE_EQ(*p.legs[0].to_md, 500.0);
+    EXPECT_EQ(p.legs[0].name, "top");
+    EXPECT_EQ(p.legs[0].where.line, 7);
+    EXPECT_FALSE(p.legs[1].to_md);
+    EXPECT_EQ(p.survey, "dir/s.csv");
+    EXPECT_DOUBLE_EQ(*p.well.latitude, 60 * kDeg);
+    EXPECT_TRUE(p.tie_on.has_cov);
+    EXPECT_DOUBLE_EQ(*p.tie_on.tvd, 3.0);
+
+    auto refuses = [](const std::string &text, const std::string &needle, int line) {
+        try {
+            eou::io::read_program_string(text, "p.yaml", "");
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const eou::InputError &e) {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+            EXPECT_EQ(e.where().line, line) << e.what();
+        }
+    };
+    refuses("program_format: 1\nlegs:\n  - {model: a.yaml, to_md: 5, colour: red}\n",
+            "unknown key 'legs[0].colour'", 3);
+    refuses("program_format: 1\nlegs:\n  - {model: a.yaml, to_md: end}\n  - {model: b.yaml, to_md: 9}\n",
+            "expected 'end' only on the last leg", 3);
+    refuses("program_format: 1\nlegs:\n  - {model: a.yaml, to_md: 50}\n  - {model: b.yaml, to_md: 40}\n",
+            "expected to_md strictly increasing", 4);
+    refuses("program_format: 1\nlegs:\n  - {model: a.yaml}\n", "to_md is missing", 3);
+    refuses("program_format: 1\nwell: {dip: 70}\nlegs:\n  - {model: a.yaml, to_md: end}\n",
+            "unknown key 'well.dip'", 2);
+    refuses("program_format: 1\ntie_on: {cov_m2: [1, 1, 1, 5, 0, 0]}\nlegs:\n  - {model: a.yaml, to_md: end}\n",
+            "is not a covariance", 2);
+    refuses("program_format: 2\nlegs: []\n", "program_format must be 1", 1);
+    refuses("program_format: 1\nlegs:\n  - {model: a.yaml, to_md: 5}\nlegs: []\n", "duplicate", 4);
+}
+
+TEST(SurveyProgramFile, LegOptionSplitsAtTheLastColon) {
+    const auto l = eou::io::parse_leg_option("C:/models/x.yaml:500", 0);
+    EXPECT_EQ(l.model, "C:/models/x.yaml");
+    EXPECT_DOUBLE_EQ(*l.to_md, 500.0);
+    EXPECT_FALSE(eou::io::parse_leg_option("x.yaml:end", 1).to_md);
+    EXPECT_THROW(eou::io::parse_leg_option("x.yaml", 0), eou::InputError);
+    EXPECT_THROW(eou::io::parse_leg_option("x.yaml:-5", 0), eou::InputError);
+    EXPECT_THROW(eou::io::parse_leg_option("x.yaml:5m", 0), eou::InputError);
+}
+
+} // namespace
