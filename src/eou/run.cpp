@@ -77,6 +77,8 @@ struct WellRun::Impl {
         l.north0 = t.tie_on.north;
         l.east0 = t.tie_on.east;
         l.tvd0 = t.tie_on.tvd;
+        if (t.legs.size() > 1)
+            for (const ToolLeg &leg : t.legs) l.legs.emplace_back(leg.to_md, leg.model);
         return l;
     }
 

@@ -29,7 +29,7 @@ WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const W
 WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
                            PositionMethod method, const ProgramLayer& program)
     : model_(model), source_(header.source), method_(method), north0_(program.north0),
-      east0_(program.east0), tvd0_(program.tvd0) {
+      east0_(program.east0), tvd0_(program.tvd0), legs_(program.legs) {
     // whatever layer each value comes from
     check_parameters(cli, header, model, program.well, program.source);
     params_ = cli;
@@ -80,14 +80,17 @@ void WellPreparer::add(const Survey& chunk, WellGeometry& g, Positions& pos) {
 
     // docs/ipm-yaml.md §11 rule 5 (stations outside the model's inclination range, the tie-on
     // excepted) and long courses: counted here, reported by finish_warnings().
-    const auto& p = model_.parameters;
     for (std::size_t k = 0; k < n; ++k, ++count_) {
         const int line = chunk.line_of(k);
         if (count_ > 0) {
+            while (leg_ + 1 < legs_.size() && chunk.md[k] > legs_[leg_].first) ++leg_;
+            const ToolModel& m = legs_.empty() ? model_ : *legs_[leg_].second;
+            const auto& p = m.parameters;
             if (chunk.inc[k] < p.inc_min - 1e-12 || chunk.inc[k] > p.inc_max + 1e-12) {
                 if (outside_++ == 0) {
                     first_outside_md_ = chunk.md[k];
                     first_outside_line_ = line;
+                    first_outside_model_ = &m;
                 }
             }
             const double dmd = chunk.md[k] - last_md_;
@@ -102,12 +105,17 @@ void WellPreparer::add(const Survey& chunk, WellGeometry& g, Positions& pos) {
 
 std::vector<std::string> WellPreparer::finish_warnings() const {
     std::vector<std::string> w;
-    const auto& p = model_.parameters;
+    const ToolModel& fm = first_outside_model_ ? *first_outside_model_ : model_;
+    const auto& p = fm.parameters;
     if (outside_ > 0)
         w.push_back(format_location({source_, first_outside_line_, 0, ""}) + ": " +
-                    std::to_string(outside_) + " station(s) outside the model's valid " +
-                    "inclination range [" + num(p.inc_min / units::kDeg) + ", " +
-                    num(p.inc_max / units::kDeg) + "] deg (first at MD " + num(first_outside_md_) +
+                    std::to_string(outside_) + " station(s) outside " +
+                    (legs_.size() > 1 ? "their leg's model's valid inclination range (first: " +
+                                            fm.info.short_name + ", "
+                                      : std::string("the model's valid inclination range ")) +
+                    "[" + num(p.inc_min / units::kDeg) + ", " +
+                    num(p.inc_max / units::kDeg) + "] deg" + (legs_.size() > 1 ? ")" : "") +
+                    " (first at MD " + num(first_outside_md_) +
                     " m); results there are outside the model's validity");
     if (longer_ > 0)
         w.push_back(format_location({source_, first_long_line_, 0, ""}) + ": " +

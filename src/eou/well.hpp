@@ -39,6 +39,9 @@ public:
         const WellParameters* well = nullptr;
         std::string source;
         std::optional<double> north0, east0, tvd0;
+        // Legs (to_md in m, model) for the inclination-range warning of each station's own
+        // model; empty: the model above for every station.
+        std::vector<std::pair<double, const ToolModel*>> legs;
     };
     WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
                  PositionMethod method, const ProgramLayer& program);
@@ -64,6 +67,9 @@ private:
     PositionMethod method_;
     WellParameters params_, explicit_;
     std::optional<double> north0_, east0_, tvd0_;
+    std::vector<std::pair<double, const ToolModel*>> legs_;
+    std::size_t leg_ = 0;
+    const ToolModel* first_outside_model_ = nullptr;
     double azimuth_offset_ = 0;
     std::optional<PositionIntegrator> integ_;
     std::vector<std::string> start_warnings_;

@@ -316,3 +316,35 @@ cases:
     stdin: "md,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT\n0,0,0,1,1,1,1\n"
     exit: 2
     stderr_contains: ["--qc 'b=300mT': expected the field limit in nT or uT"]
+  # --- survey programs (docs/survey-program.md) ---
+  - name: run-program-three-legs
+    args: [run, --program, tests/data/program/a12.program.yaml]
+    exit: 0
+    stdout_contains: ["# program: Well A-12 plan (3 legs; R per station, S per leg, W and G per well)", "# leg 1 (gyro top hole): GYRO-NS (id A020Gb, hash ", "stations after tie-on to MD 900 m", "# leg 3 (MWD run 2): ISCWSA MWD Rev5.11", ",axis_3_inc,leg,flags\n", "\n900,", "\n2820,"]
+  - name: run-leg-options-per-term
+    args: [run, --leg, "models/iscwsa-mwd-rev5.yaml:1500", --leg, "models/iscwsa-mwd-rev4.yaml:end", --survey, surveys/iscwsa-1.csv, --per-term]
+    exit: 0
+    stdout_contains: ["md,leg,term,cov_nn", "\n2100,1,DSFS,", "\n2100,2,DSFS,", "\n2100,well,DSTG,", "\n2100,well,DECG,", "\n2100,,TOTAL,"]
+  - name: run-program-leg-without-station
+    args: [run, --leg, "models/iscwsa-mwd-rev5.yaml:1000", --leg, "models/iscwsa-mwd-rev5.yaml:1010", --leg, "models/iscwsa-mwd-rev4.yaml:end", --survey, surveys/iscwsa-1.csv]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["surveys/iscwsa-1.csv:46: leg 2 (to MD 1010 m) covers no station"]
+  - name: run-program-station-below-last-leg
+    args: [run, --leg, "models/iscwsa-mwd-rev5.yaml:1000", --survey, surveys/iscwsa-1.csv]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["surveys/iscwsa-1.csv:45: station at MD 1020 m is below the last leg of the program"]
+  - name: run-program-unknown-key
+    args: [run, --program, tests/data/program/bad-key.program.yaml, --survey, surveys/iscwsa-1.csv]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["tests/data/program/bad-key.program.yaml:3:63: unknown key 'legs[0].colour'; expected model, to_md or name"]
+  - name: run-program-and-model
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --leg, "models/iscwsa-mwd-rev5.yaml:end", --survey, surveys/iscwsa-1.csv]
+    exit: 2
+    stderr_contains: ["--model and a survey program (--program/--leg) both given"]
+  - name: run-leg-missing-model
+    args: [run, --leg, "models/nope.yaml:end", --survey, surveys/iscwsa-1.csv]
+    exit: 2
+    stderr_contains: ["model 'models/nope.yaml' of this leg: cannot open model file"]
