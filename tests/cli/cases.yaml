@@ -334,7 +334,7 @@ cases:
     args: [run, --leg, "models/iscwsa-mwd-rev5.yaml:1000", --survey, surveys/iscwsa-1.csv]
     exit: 2
     stdout_empty: true
-    stderr_contains: ["surveys/iscwsa-1.csv:45: station at MD 1020 m is below the last leg of the program"]
+    stderr_contains: ["surveys/iscwsa-1.csv:46: station at MD 1020 m is below the last leg of the program (leg 1 ends at MD 1000 m)"]
   - name: run-program-unknown-key
     args: [run, --program, tests/data/program/bad-key.program.yaml, --survey, surveys/iscwsa-1.csv]
     exit: 2
