@@ -1,6 +1,7 @@
 // eou compare -- models × surveys against position tolerances. Exit 1 when a row fails.
 #include "cli/app.hpp"
 #include "cli/parallel.hpp"
+#include "cli/program_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/compare.hpp"
@@ -13,6 +14,7 @@
 #include "eou/io/table.hpp"
 #include "eou/tolerance.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <cmath>
 #include <memory>
@@ -25,7 +27,7 @@ namespace eou::cli {
 namespace {
 
 struct CompareCli {
-    std::vector<std::string> models, surveys, tolerances;
+    std::vector<std::string> models, surveys, tolerances, programs;
     std::string output = "-", format = "csv", metric = "semi-major", output_unit = "m";
     double sigma = 2.0;
     bool budget = false;
@@ -72,13 +74,45 @@ int execute(const CompareCli& o, Context& ctx) {
     if (filtered && models.size() == o.models.size())
         throw Error("--filtered-azimuth " + o.filtered_azimuth + ": none of the models has gyro "
                     "drift or random-walk terms for a filter to replace");
+    // Survey programs (docs/survey-program.md): each is one candidate, like a model.
+    std::vector<ProgramSpec> specs;
+    for (const auto& p : o.programs) specs.push_back(read_program_spec(p, {}));
+    if (models.empty() && specs.empty())
+        throw Error("nothing to compare; expected --model FILE or --program FILE (repeatable)");
+    if (!specs.empty() && filtered)
+        throw Error("--filtered-azimuth applies to --model files; put the filtered model in a "
+                    "program's leg instead");
+    std::vector<std::string> survey_paths = o.surveys;
+    if (survey_paths.empty())
+        for (const auto& sp : specs)
+            if (!sp.file.survey.empty() &&
+                std::find(survey_paths.begin(), survey_paths.end(), sp.file.survey) == survey_paths.end())
+                survey_paths.push_back(sp.file.survey);
+    if (survey_paths.empty())
+        throw Error("no survey; expected --survey FILE (repeatable) or survey: in the programs");
     std::vector<Survey> surveys;
-    for (const auto& s : o.surveys) {
+    std::optional<io::DepthUnit> unit;
+    for (const auto& s : survey_paths) {
         auto r = io::read_survey_csv_file(s, ctx.in, o.well.read_options());
         for (const auto& w : r.warnings) ctx.warn(w);
+        if (!specs.empty() && unit && *unit != r.depth_unit)
+            throw Error("the surveys are in different depth units (" + io::depth_unit_name(*unit) +
+                        ", " + io::depth_unit_name(r.depth_unit) + " in " + s +
+                        "), but a program's to_md is in the survey's unit; expected one unit "
+                        "(use --depth-unit)");
+        unit = r.depth_unit;
         surveys.push_back(std::move(r.survey));
     }
-    const auto rows = compare_all(models, labels, surveys, tol, opt,
+    std::vector<WellTools> tools;
+    for (const ToolModel& m : models) tools.emplace_back(m);
+    std::vector<LoadedTools> loaded;
+    loaded.reserve(specs.size());
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        loaded.push_back(load_program_tools(specs[i], io::depth_unit_factor(*unit), ctx));
+        tools.push_back(loaded.back().tools);
+        labels.push_back(o.programs[i]);
+    }
+    const auto rows = compare_all(tools, labels, surveys, tol, opt,
                                   [threads](std::size_t n, const std::function<void(std::size_t)>& work) {
                                       parallel_for(n, threads, work);
                                   });
@@ -136,8 +170,11 @@ int execute(const CompareCli& o, Context& ctx) {
 void add_compare_command(CLI::App& app, Context& ctx) {
     auto o = std::make_shared<CompareCli>();
     auto* cmd = app.add_subcommand("compare", "Compare models on surveys against position tolerances (exit 1 when any row fails)");
-    cmd->add_option("--model,-m", o->models, "Model file: YAML, ISCWSA JSON or COMPASS .IPM (repeatable)")->required();
-    cmd->add_option("--survey,-s", o->surveys, "Survey CSV (repeatable)")->required();
+    cmd->add_option("--model,-m", o->models, "Model file: YAML, ISCWSA JSON or COMPASS .IPM (repeatable)");
+    cmd->add_option("--program", o->programs,
+                    "Survey program YAML (legs of tools, docs/survey-program.md), ranked beside "
+                    "the models (repeatable)");
+    cmd->add_option("--survey,-s", o->surveys, "Survey CSV (repeatable; default: the programs' surveys)");
     cmd->add_option("--tolerance,-t", o->tolerances, "AXIS=LIMIT, AXIS h|n|e|tvd, LIMIT 5cm, 0.05m, 2in, 1:75, 0.5% (repeatable)")->required();
     cmd->add_option("--metric", o->metric, "How h is judged: axis (N and E separately) or semi-major (horizontal ellipse)")->check(CLI::IsMember({"axis", "semi-major"}))->capture_default_str();
     cmd->add_flag("--budget", o->budget, "Add the five largest terms at TD with their share of C_NN + C_EE");

@@ -9,6 +9,11 @@ namespace eou {
 
 CompareRow compare_one(const ToolModel& model, const Survey& survey,
                        const std::vector<Tolerance>& tolerances, const CompareOptions& o) {
+    return compare_one(WellTools(model), survey, tolerances, o);
+}
+
+CompareRow compare_one(const WellTools& tools, const Survey& survey,
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& o) {
     CompareRow row;
     row.survey = survey.source;
     RunSettings rs;
@@ -17,7 +22,7 @@ CompareRow compare_one(const ToolModel& model, const Survey& survey,
     rs.ellipsoid = false; // tolerances need sigmas and the horizontal ellipse only
     rs.propagation.per_term = o.budget;
     rs.propagation.time = o.time;
-    WellRun run(WellTools(model), survey, rs);
+    WellRun run(tools, survey, rs);
     ToleranceCheck check(tolerances, {o.policy, o.metric});
     const std::size_t n = survey.size();
     WellRun::Block b;
@@ -35,7 +40,10 @@ CompareRow compare_one(const ToolModel& model, const Survey& survey,
                 const double tot = r.cov.nn + r.cov.ee;
                 for (std::size_t t = 0; t < b.raw.per_term.size(); ++t) {
                     const double h = b.raw.per_term[t][0][j] + b.raw.per_term[t][1][j];
-                    row.budget.emplace_back(run.terms()[t]->code, tot > 0 ? h / tot : 0.0);
+                    std::string code = run.terms()[t]->code;
+                    if (tools.legs.size() > 1 && run.term_leg(t) != WellRun::kWholeWell)
+                        code += "@leg" + std::to_string(run.term_leg(t) + 1);
+                    row.budget.emplace_back(std::move(code), tot > 0 ? h / tot : 0.0);
                 }
                 std::stable_sort(row.budget.begin(), row.budget.end(),
                                  [](const auto& a, const auto& c2) { return a.second > c2.second; });
@@ -53,6 +61,16 @@ CompareRow compare_one(const ToolModel& model, const Survey& survey,
 }
 
 std::vector<CompareRow> compare_all(const std::vector<ToolModel>& models,
+                                    const std::vector<std::string>& labels,
+                                    const std::vector<Survey>& surveys,
+                                    const std::vector<Tolerance>& tolerances,
+                                    const CompareOptions& o, const ForEach& for_each) {
+    std::vector<WellTools> tools;
+    for (const ToolModel& m : models) tools.emplace_back(m);
+    return compare_all(tools, labels, surveys, tolerances, o, for_each);
+}
+
+std::vector<CompareRow> compare_all(const std::vector<WellTools>& models,
                                     const std::vector<std::string>& labels,
                                     const std::vector<Survey>& surveys,
                                     const std::vector<Tolerance>& tolerances,

@@ -8,6 +8,7 @@
 
 #include "eou/model.hpp"
 #include "eou/propagate.hpp"
+#include "eou/run.hpp"
 #include "eou/survey.hpp"
 #include "eou/tolerance.hpp"
 
@@ -40,7 +41,11 @@ struct CompareRow {
     std::vector<std::string> warnings;
 };
 
-// One row. `model_name`/`survey_name` are labels for the row.
+// One row. `model_name`/`survey_name` are labels for the row. `tools`: one model or a survey
+// program (docs/survey-program.md); budget terms of a program with several legs are labelled
+// CODE@legN (R and S terms) or CODE (W and G terms, one per well).
+CompareRow compare_one(const WellTools& tools, const Survey& survey,
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& options);
 CompareRow compare_one(const ToolModel& model, const Survey& survey,
                        const std::vector<Tolerance>& tolerances, const CompareOptions& options);
 
@@ -49,6 +54,13 @@ CompareRow compare_one(const ToolModel& model, const Survey& survey,
 // starts no threads; results do not depend on the executor).
 std::vector<CompareRow> compare_all(const std::vector<ToolModel>& models,
                                     const std::vector<std::string>& model_labels,
+                                    const std::vector<Survey>& surveys,
+                                    const std::vector<Tolerance>& tolerances,
+                                    const CompareOptions& options,
+                                    const ForEach& for_each = for_each_in_order);
+// The same over survey programs (or any WellTools).
+std::vector<CompareRow> compare_all(const std::vector<WellTools>& tools,
+                                    const std::vector<std::string>& labels,
                                     const std::vector<Survey>& surveys,
                                     const std::vector<Tolerance>& tolerances,
                                     const CompareOptions& options,

@@ -348,3 +348,11 @@ cases:
     args: [run, --leg, "models/nope.yaml:end", --survey, surveys/iscwsa-1.csv]
     exit: 2
     stderr_contains: ["model 'models/nope.yaml' of this leg: cannot open model file"]
+  - name: compare-program-against-one-model
+    args: [compare, --program, tests/data/program/a12.program.yaml, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --tolerance, "h=1%", --budget]
+    exit: 1
+    stdout_contains: ["\ntests/data/program/a12.program.yaml,surveys/iscwsa-1.csv,8000,", ",FAIL,AMIL@leg3,", "\nmodels/iscwsa-mwd-rev5.yaml,surveys/iscwsa-1.csv,8000,"]
+  - name: compare-program-uses-its-survey
+    args: [compare, --program, tests/data/program/a12.program.yaml, --tolerance, "h=200m"]
+    exit: 0
+    stdout_contains: ["\ntests/data/program/a12.program.yaml,surveys/iscwsa-1.csv,8000,", ",PASS\n"]
