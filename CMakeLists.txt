@@ -93,6 +93,7 @@ set(EOU_CORE_SOURCES
   src/eou/raw_survey.cpp
   src/eou/report.cpp
   src/eou/run.cpp
+  src/eou/sidetrack.cpp
   src/eou/station_row.cpp
   src/eou/survey.cpp
   src/eou/svg_plot.cpp

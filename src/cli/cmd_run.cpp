@@ -17,6 +17,7 @@
 #include "eou/validity.hpp"
 #include "eou/well.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -58,6 +59,55 @@ private:
     Progress& bar_;
 };
 
+// A whole survey in memory as the façade's station source (a sidetrack combined with its parent).
+class MemoryStations : public StationSource {
+public:
+    explicit MemoryStations(const Survey& s) : s_(s) {
+        head_ = s;
+        for (auto* v : {&head_.md, &head_.inc, &head_.azi, &head_.tvd, &head_.time_s}) v->clear();
+        head_.line.clear();
+    }
+    const Survey& header() const override { return head_; }
+    std::size_t read(Survey& chunk, std::size_t max) override {
+        const std::size_t n = std::min(max, s_.size() - next_);
+        auto take = [&](std::vector<double>& d, const std::vector<double>& src) {
+            if (!src.empty()) d.insert(d.end(), src.begin() + static_cast<long>(next_),
+                                       src.begin() + static_cast<long>(next_ + n));
+        };
+        take(chunk.md, s_.md);
+        take(chunk.inc, s_.inc);
+        take(chunk.azi, s_.azi);
+        take(chunk.tvd, s_.tvd);
+        take(chunk.time_s, s_.time_s);
+        chunk.line.insert(chunk.line.end(), s_.line.begin() + static_cast<long>(next_),
+                          s_.line.begin() + static_cast<long>(next_ + n));
+        next_ += n;
+        return n;
+    }
+    bool done() const override { return next_ >= s_.size(); }
+
+private:
+    const Survey& s_;
+    Survey head_;
+    std::size_t next_ = 0;
+};
+
+// The legs of a resolved sidetrack with the model file of each, for the header.
+LoadedTools sidetrack_header_tools(const LoadedSidetrack& side, const ProgramSpec& spec) {
+    LoadedTools t;
+    t.tools = side.well.tools;
+    t.program_name = !spec.file.name.empty() ? spec.file.name : spec.file.file;
+    t.program_name += " (sidetrack of " + spec.file.parent + ")";
+    for (const ToolLeg& leg : t.tools.legs) {
+        std::string path = "?";
+        for (const LoadedTools& o : side.owners)
+            for (std::size_t l = 0; l < o.tools.legs.size(); ++l)
+                if (o.tools.legs[l].model == leg.model) path = o.model_paths[l];
+        t.model_paths.push_back(path);
+    }
+    return t;
+}
+
 std::string deg_text(double rad) { return io::number_text(rad / units::kDeg, 10); }
 
 std::string num_text(double v) { return io::number_text(v, 10); }
@@ -96,18 +146,33 @@ int execute(const RunOptions& o, Context& ctx) {
         *single = apply_filtered_azimuth(*single, *filtered, replaced);
     }
     // Streaming: the survey is read, prepared and propagated in chunks (run.hpp), and rows are
-    // written as they are computed, so memory does not grow with the number of stations.
-    io::SurveyCsvFile source(survey_path, ctx.in, o.well.read_options());
-    io::SurveyCsvReader& reader = source.reader();
-    for (const auto& w : reader.warnings()) ctx.warn(w);
-    const Survey& survey = reader.header();
-    const double depth_factor = io::depth_unit_factor(reader.depth_unit());
+    // written as they are computed, so memory does not grow with the number of stations. A
+    // sidetrack (docs/survey-program.md §5) is combined with its parents in memory first.
+    const bool sidetrack = spec.given && !spec.file.parent.empty();
+    std::optional<LoadedSidetrack> side;
+    if (sidetrack) side = load_sidetrack(spec, survey_path, o.well.read_options(), ctx);
+    std::optional<io::SurveyCsvFile> source;
+    if (!sidetrack) source.emplace(survey_path, ctx.in, o.well.read_options());
+    io::SurveyCsvReader* reader = sidetrack ? nullptr : &source->reader();
+    if (reader)
+        for (const auto& w : reader->warnings()) ctx.warn(w);
+    const Survey& survey = sidetrack ? side->well.survey : reader->header();
+    const double depth_factor =
+        sidetrack ? side->depth_factor : io::depth_unit_factor(reader->depth_unit());
+    const std::string depth_unit =
+        sidetrack ? side->depth_unit_name : io::depth_unit_name(reader->depth_unit());
     LoadedTools loaded;
-    if (spec.given) loaded = load_program_tools(spec, depth_factor, ctx);
-    const WellTools tools = spec.given ? loaded.tools : WellTools(*single);
+    if (spec.given && !sidetrack) loaded = load_program_tools(spec, depth_factor, ctx);
+    if (sidetrack) loaded = sidetrack_header_tools(*side, spec);
+    const WellTools tools = sidetrack ? side->well.tools : spec.given ? loaded.tools : WellTools(*single);
     const ToolModel& model = tools.first_model();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
-    CsvStations stations(source, bar);
+    std::optional<CsvStations> csv_stations;
+    std::optional<MemoryStations> memory_stations;
+    if (sidetrack) memory_stations.emplace(survey);
+    else csv_stations.emplace(*source, bar);
+    StationSource& stations = sidetrack ? static_cast<StationSource&>(*memory_stations)
+                                        : static_cast<StationSource&>(*csv_stations);
     RunSettings rs;
     rs.cli = cli_params;
     rs.method = method;
@@ -126,18 +191,32 @@ int execute(const RunOptions& o, Context& ctx) {
     std::vector<std::string> header;
     header.push_back(std::string("eou ") + EOU_VERSION + " run");
     if (spec.given) {
-        for (auto& line : program_header(loaded, io::depth_unit_name(reader.depth_unit()), depth_factor))
+        for (auto& line : program_header(loaded, depth_unit, depth_factor))
             header.push_back(std::move(line));
     } else {
         header.push_back("model: " + model.info.short_name + " (id " + model.info.id +
                          (model.info.revision.empty() ? "" : ", revision " + model.info.revision) +
                          ", " + std::to_string(run.terms().size()) + " terms) from " + o.model);
     }
-    header.push_back("survey: " + survey.source + " (" +
-                     (reader.done() ? std::to_string(reader.stations_read()) + " stations"
-                                    : "more than " + std::to_string(reader.stations_read()) +
-                                          " stations, streamed") +
-                     ", depths read in " + io::depth_unit_name(reader.depth_unit()) + ")");
+    if (sidetrack) {
+        const SidetrackWell& w = side->well;
+        header.push_back("survey: " + survey.source + " (sidetrack: " +
+                         std::to_string(w.kop_index) + " parent stations above the KOP, the KOP at MD " +
+                         num_text(survey.md[w.kop_index] / depth_factor) + " " + depth_unit +
+                         (w.kop_interpolated ? " (interpolated on the parent by minimum curvature)" : "") +
+                         ", " + std::to_string(survey.size() - w.kop_index - 1) +
+                         " own stations below it" +
+                         (w.own_dropped ? "; " + std::to_string(w.own_dropped) +
+                                              " own station(s) at or above the KOP replaced by the parent's"
+                                        : std::string()) +
+                         "; depths read in " + depth_unit + ")");
+    } else {
+        header.push_back("survey: " + survey.source + " (" +
+                         (reader->done() ? std::to_string(reader->stations_read()) + " stations"
+                                         : "more than " + std::to_string(reader->stations_read()) +
+                                               " stations, streamed") +
+                         ", depths read in " + depth_unit + ")");
+    }
     if (filtered) {
         std::string codes;
         for (const auto& c : replaced) codes += (codes.empty() ? "" : ", ") + c;

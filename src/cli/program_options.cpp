@@ -7,6 +7,7 @@
 #include "eou/model_hash.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 namespace eou::cli {
@@ -94,6 +95,67 @@ std::vector<std::string> program_header(const LoadedTools& t, const std::string&
                     io::number_text(c.nv, 10) + ", ev " + io::number_text(c.ev, 10));
     }
     return h;
+}
+
+namespace {
+
+std::string canonical(const std::string& p) {
+    std::error_code ec;
+    const auto c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? p : c.string();
+}
+
+// The well a program describes: its own survey and tools, or (sidetrack) the combined well.
+SidetrackWell resolve(const ProgramSpec& spec, const std::string& survey_path,
+                      const io::SurveyReadOptions& ro, Context& ctx, std::vector<std::string>& chain,
+                      std::vector<LoadedTools>& owners, std::string& unit_name, double& factor) {
+    io::SurveyReadResult own = io::read_survey_csv_file(survey_path, ctx.in, ro);
+    for (const auto& w : own.warnings) ctx.warn(w);
+    factor = io::depth_unit_factor(own.depth_unit);
+    unit_name = io::depth_unit_name(own.depth_unit);
+    owners.push_back(load_program_tools(spec, factor, ctx));
+    const WellTools own_tools = owners.back().tools;
+    if (spec.file.parent.empty()) {
+        SidetrackWell w;
+        w.survey = std::move(own.survey);
+        w.tools = own_tools;
+        return w;
+    }
+    const std::string key = canonical(spec.file.parent);
+    for (const auto& c : chain)
+        if (c == key)
+            throw InputError(spec.file.parent_where,
+                             "parent '" + spec.file.parent + "' is already in this chain of "
+                             "sidetracks (a cycle of parents); expected each program's parent to "
+                             "be an earlier well");
+    chain.push_back(key);
+    ProgramSpec ps;
+    ps.file = io::read_program_file(spec.file.parent);
+    ps.given = true;
+    if (ps.file.survey.empty())
+        throw InputError(spec.file.parent_where,
+                         "parent '" + spec.file.parent + "' has no survey: key; a sidetrack's "
+                         "parent program must name its survey");
+    std::string pu;
+    double pf = 1;
+    const SidetrackWell parent =
+        resolve(ps, ps.file.survey, ro, ctx, chain, owners, pu, pf);
+    if (pf != factor)
+        throw InputError(spec.file.kop_where,
+                         "the parent's survey is in " + pu + " and the sidetrack's in " +
+                             unit_name + "; expected both in one depth unit (use --depth-unit)");
+    return make_sidetrack(parent.survey, parent.tools, *spec.file.kop_md * factor, own.survey,
+                          own_tools, spec.file.kop_where);
+}
+
+} // namespace
+
+LoadedSidetrack load_sidetrack(const ProgramSpec& spec, const std::string& own_survey,
+                               const io::SurveyReadOptions& ro, Context& ctx) {
+    LoadedSidetrack s;
+    std::vector<std::string> chain = {canonical(spec.file.file)};
+    s.well = resolve(spec, own_survey, ro, ctx, chain, s.owners, s.depth_unit_name, s.depth_factor);
+    return s;
 }
 
 } // namespace eou::cli

@@ -6,7 +6,9 @@
 
 #include "eou/io/program_yaml.hpp"
 #include "eou/model.hpp"
+#include "eou/io/survey_csv.hpp"
 #include "eou/run.hpp"
+#include "eou/sidetrack.hpp"
 
 #include <memory>
 #include <string>
@@ -38,5 +40,20 @@ LoadedTools load_program_tools(const ProgramSpec& spec, double depth_factor, Con
 // Header lines describing the legs: "leg 1: <model> (id …, hash …) MD (0, 500] m from <file>".
 std::vector<std::string> program_header(const LoadedTools& t, const std::string& depth_unit_name,
                                         double depth_factor);
+
+// A sidetrack program resolved with its parents (docs/survey-program.md §5): the combined well,
+// and everything its legs point to.
+struct LoadedSidetrack {
+    std::vector<LoadedTools> owners; // the models of every program in the chain
+    SidetrackWell well;
+    std::string depth_unit_name;     // of the sidetrack's survey
+    double depth_factor = 1;
+};
+
+// `spec` has a parent. `own_survey`: the sidetrack's survey (path or -). Parents are read from
+// their program files (each needs survey:); a parent that is itself a sidetrack is resolved
+// first. A cycle of parents is an InputError naming the file.
+LoadedSidetrack load_sidetrack(const ProgramSpec& spec, const std::string& own_survey,
+                               const io::SurveyReadOptions& read_options, Context& ctx);
 
 } // namespace eou::cli

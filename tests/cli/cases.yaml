@@ -356,3 +356,12 @@ cases:
     args: [compare, --program, tests/data/program/a12.program.yaml, --tolerance, "h=200m"]
     exit: 0
     stdout_contains: ["\ntests/data/program/a12.program.yaml,surveys/iscwsa-1.csv,8000,", ",PASS\n"]
+  - name: run-sidetrack-program
+    args: [run, --program, tests/data/program/a12-st1.program.yaml]
+    exit: 0
+    stdout_contains: ["# program: Well A-12 ST1 (sidetrack of tests/data/program/a12.program.yaml) (3 legs;", "stations after MD 900 m to MD 2025 m", "# leg 3 (sidetrack MWD): ISCWSA MWD Rev5.11", "the KOP at MD 2025 m (interpolated on the parent by minimum curvature), 33 own stations below it", "\n2025,55,75,", "\n2040,55.5,77,"]
+  - name: run-sidetrack-parent-cycle
+    args: [run, --program, tests/data/program/loop-a.program.yaml]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["tests/data/program/loop-b.program.yaml:3:9: parent 'tests/data/program/loop-a.program.yaml' is already in this chain of sidetracks"]

@@ -19,6 +19,7 @@
 #include "eou/io/survey_csv.hpp"
 #include "eou/io/table.hpp"
 #include "eou/run.hpp"
+#include "eou/sidetrack.hpp"
 #include "eou/units.hpp"
 
 #include <gtest/gtest.h>
@@ -29,6 +30,7 @@
 #include <iostream>
 #include <limits>
 #include <random>
+#include <sstream>
 
 namespace {
 
@@ -403,6 +405,123 @@ TEST(SurveyProgramFile, LegOptionSplitsAtTheLastColon) {
     EXPECT_THROW(eou::io::parse_leg_option("x.yaml", 0), eou::InputError);
     EXPECT_THROW(eou::io::parse_leg_option("x.yaml:-5", 0), eou::InputError);
     EXPECT_THROW(eou::io::parse_leg_option("x.yaml:5m", 0), eou::InputError);
+}
+
+} // namespace
+
+namespace {
+
+// Sidetrack (docs/survey-program.md §5): the program's rows equal a one-well run of the parent's
+// stations to the KOP plus the sidetrack's stations, with the parent's legs cut at the KOP,
+// written out by hand here (the KOP at 2025 m lies between parent stations at 2010 m (54°, 75°)
+// and 2040 m (56°, 75°): same azimuth, so the minimum-curvature direction there is 55°, 75°).
+TEST(Sidetrack, EqualsAOneWellRunOfParentToKopPlusOwnStations) {
+    std::string combined;
+    {
+        std::istringstream parent(eou::test::read_file(source_path("surveys/iscwsa-1.csv")));
+        std::string line;
+        bool header = false;
+        while (std::getline(parent, line)) {
+            if (line.empty()) continue;
+            if (line[0] == '#') {
+                combined += line + "\n";
+                continue;
+            }
+            if (!header) {
+                header = true;
+                combined += "md,inc,azi\n"; // the sidetrack's TVD is computed, not listed
+                continue;
+            }
+            std::istringstream f(line);
+            std::string md, inc, azi;
+            std::getline(f, md, ',');
+            std::getline(f, inc, ',');
+            std::getline(f, azi, ',');
+            if (std::stod(md) < 2025) combined += md + "," + inc + "," + azi + "\n";
+        }
+        combined += "2025,55,75\n";
+        std::istringstream own(eou::test::read_file(source_path("tests/data/program/a12-st1.csv")));
+        while (std::getline(own, line))
+            if (!line.empty() && line[0] != '#' && line[0] != 'm') combined += line + "\n";
+    }
+    const std::string path = eou::test::scratch_dir() + "combined.csv";
+    eou::test::write_file(path, combined);
+    const auto side = eou::test::run_cli({"run", "--program", "tests/data/program/a12-st1.program.yaml"});
+    const auto one = eou::test::run_cli({"run", "--leg", "models/owsg-gyro-ns.yaml:900", "--leg",
+                                         "models/iscwsa-mwd-rev5.yaml:2025", "--leg",
+                                         "models/iscwsa-mwd-rev5.yaml:end", "--survey", path});
+    ASSERT_EQ(side.exit_code, 0) << side.err;
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    auto rows = [](const std::string &out) {
+        std::vector<std::string> r;
+        std::istringstream in(out);
+        std::string line;
+        while (std::getline(in, line))
+            if (!line.empty() && line[0] != '#') r.push_back(line);
+        return r;
+    };
+    const auto a = rows(side.out), b = rows(one.out);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 100u);
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << "row " << k;
+}
+
+TEST(Sidetrack, KopOutsideTheParentAndLegsAboveTheKopAreRefused) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto parent = read_survey("surveys/iscwsa-1.csv");
+    const auto own = read_survey("tests/data/program/a12-st1.csv");
+    const eou::WellTools pt = program({{&m, kInf}});
+    const eou::SourceLocation where{"st.yaml", 5, 9, "kop_md"};
+    try {
+        eou::make_sidetrack(parent, pt, 9000.0, own, program({{&m, kInf}}), where);
+        ADD_FAILURE() << "KOP below the parent accepted";
+    } catch (const eou::InputError &e) {
+        EXPECT_NE(std::string(e.what()).find("st.yaml:5:9: kop_md = 9000 m is outside the parent"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_THROW(eou::make_sidetrack(parent, pt, 2025.0, own, program({{&m, 2000.0}, {&m, kInf}}), where),
+                 eou::InputError);
+    // At a parent station the KOP is that station; own stations at or above it are dropped.
+    const auto w = eou::make_sidetrack(parent, pt, 2040.0, own, program({{&m, kInf}}), where);
+    EXPECT_FALSE(w.kop_interpolated);
+    EXPECT_EQ(w.own_dropped, 1u);
+    EXPECT_DOUBLE_EQ(w.survey.md[w.kop_index], 2040.0);
+    EXPECT_DOUBLE_EQ(w.survey.inc[w.kop_index], parent.inc[68]);
+    ASSERT_EQ(w.tools.legs.size(), 2u);
+    EXPECT_DOUBLE_EQ(w.tools.legs[0].to_md, 2040.0);
+}
+
+// The interpolated KOP lies on the parent's minimum-curvature arc: integrating from the parent
+// station above through the KOP to the parent station below lands where the parent does.
+TEST(Sidetrack, InterpolatedKopLiesOnTheParentArc) {
+    const auto m = model("models/iscwsa-mwd-rev5.yaml");
+    const auto parent = read_survey("surveys/iscwsa-2.csv"); // builds and turns
+    const auto own = read_survey("tests/data/program/a12-st1.csv");
+    std::size_t j = 1;
+    while (j < parent.size() && !(std::fabs(parent.azi[j] - parent.azi[j - 1]) > 0.5 * kDeg &&
+                                  std::fabs(parent.inc[j] - parent.inc[j - 1]) > 0.1 * kDeg))
+        ++j;
+    ASSERT_LT(j, parent.size());
+    const double kop = parent.md[j - 1] + 0.37 * (parent.md[j] - parent.md[j - 1]);
+    eou::Survey own2 = own;
+    own2.azimuth_reference = parent.azimuth_reference;
+    for (auto &md : own2.md) md += parent.md[j] + 30.0 - own.md.front();
+    const auto w = eou::make_sidetrack(parent, program({{&m, kInf}}), kop, own2, program({{&m, kInf}}), {});
+    ASSERT_TRUE(w.kop_interpolated);
+    const double dl = eou::dogleg(parent.inc[j - 1], parent.azi[j - 1], parent.inc[j], parent.azi[j]);
+    ASSERT_GT(dl, 0.5 * kDeg) << "the test course must curve";
+    double n1, e1, v1, n2, e2, v2;
+    eou::PositionIntegrator direct(eou::PositionMethod::MinimumCurvature);
+    direct.add(parent.md[j - 1], parent.inc[j - 1], parent.azi[j - 1], n1, e1, v1);
+    direct.add(parent.md[j], parent.inc[j], parent.azi[j], n1, e1, v1);
+    eou::PositionIntegrator via(eou::PositionMethod::MinimumCurvature);
+    via.add(parent.md[j - 1], parent.inc[j - 1], parent.azi[j - 1], n2, e2, v2);
+    via.add(kop, w.survey.inc[w.kop_index], w.survey.azi[w.kop_index], n2, e2, v2);
+    via.add(parent.md[j], parent.inc[j], parent.azi[j], n2, e2, v2);
+    EXPECT_NEAR(n2, n1, 1e-9);
+    EXPECT_NEAR(e2, e1, 1e-9);
+    EXPECT_NEAR(v2, v1, 1e-9);
 }
 
 } // namespace

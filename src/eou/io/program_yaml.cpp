@@ -155,16 +155,25 @@ struct Reader {
                 if (!v.IsSequence() || v.size() == 0)
                     fail(v, "legs: expected a list of at least one {model: FILE, to_md: MD or end}");
                 for (std::size_t i = 0; i < v.size(); ++i) p.legs.push_back(leg(v[i], i));
-            } else if (k == "parent" || k == "kop_md")
-                fail(kv.first, "'" + k + "': sidetracks (parent + kop_md) are not supported by "
-                               "this version of eou; expected a program of legs over one survey "
-                               "(docs/survey-program.md §5)");
-            else
+            } else if (k == "parent") {
+                p.parent = path(v, "parent");
+                p.parent_where = at(v, "parent");
+            } else if (k == "kop_md") {
+                p.kop_md = number(v, "kop_md");
+                p.kop_where = at(v, "kop_md");
+            } else
                 fail(kv.first, "unknown key '" + k + "'; expected program_format, name, survey, "
-                               "well, tie_on or legs");
+                               "well, tie_on, legs, parent or kop_md");
         }
         if (!have_format) fail(root, "program_format is missing; expected program_format: 1");
         if (!have_legs) fail(root, "legs is missing; expected legs: [{model: FILE, to_md: MD or end}, ...]");
+        if (p.parent.empty() != !p.kop_md)
+            fail(root, p.parent.empty() ? "kop_md is given without parent; a sidetrack needs both "
+                                          "(parent: PROGRAM, kop_md: MD)"
+                                        : "parent is given without kop_md; a sidetrack needs both "
+                                          "(parent: PROGRAM, kop_md: MD)");
+        if (!p.parent.empty() && (p.tie_on.north || p.tie_on.east || p.tie_on.tvd || p.tie_on.has_cov))
+            fail(root, "a sidetrack has no tie_on of its own: it starts at its parent's tie-on");
         check_program_legs(p.legs);
         return p;
     }

@@ -28,6 +28,11 @@ struct ProgramFile {
     WellParameters well;           // the well: block
     TieOn tie_on;                  // tie_on: block (m, m²)
     std::vector<ProgramLegSpec> legs;
+    // A sidetrack (docs/survey-program.md §5): the parent program (resolved path) and the
+    // kick-off MD in the survey's depth unit.
+    std::string parent;
+    std::optional<double> kop_md;
+    SourceLocation parent_where, kop_where;
 };
 
 // Throws InputError (file:line:col) on a syntax error, an unknown key, a missing or non-numeric
