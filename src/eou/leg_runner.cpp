@@ -13,6 +13,12 @@ namespace {
 
 bool well_wide(Propagation p) { return p == Propagation::Well || p == Propagation::Global; }
 
+// The terms whose Propagator::Block::increments are set (mode R, XCL).
+bool is_random(const ErrorTerm& t) {
+    return t.propagation == Propagation::Random || t.weighting == Weighting::XCLH ||
+           t.weighting == Weighting::XCLA;
+}
+
 std::string leg_label(const WellTools& t, std::size_t l) {
     const ToolLeg& leg = t.legs[l];
     std::string s = "leg " + std::to_string(l + 1);
@@ -67,7 +73,13 @@ LegRunner::LegRunner(const WellTools& tools, const WellParameters& explicit_para
     const std::size_t bs = options_.block_size;
     for (auto& v : total_) v.assign(bs, 0.0);
     if (options_.per_term) per_term_.assign(sources_.size() * 6, std::vector<double>(bs, 0.0));
-    if (options_.term_vectors) vec_.assign(sources_.size() * 3, std::vector<double>(bs, 0.0));
+    if (options_.term_vectors) {
+        vec_.assign(sources_.size() * 3, std::vector<double>(bs, 0.0));
+        incr_.assign(sources_.size() * 6, std::vector<double>());
+        for (std::size_t s = 0; s < sources_.size(); ++s)
+            if (is_random(*sources_[s].term))
+                for (int c = 0; c < 6; ++c) incr_[s * 6 + static_cast<std::size_t>(c)].assign(bs, 0.0);
+    }
 }
 
 void LegRunner::fail(std::size_t k, const std::string& what) const {
@@ -265,6 +277,23 @@ bool LegRunner::next(Propagator::Block& out) {
                     for (int c = 0; c < 3; ++c)
                         std::copy(raw.term_vector[t][c] + skip, raw.term_vector[t][c] + skip + n,
                                   vec_[s * 3 + static_cast<std::size_t>(c)].begin());
+                }
+                // Random sources: e* and e of this leg's stations, 0 elsewhere.
+                out.increments.assign(sources_.size(), {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr});
+                for (std::size_t s = 0; s < sources_.size(); ++s) {
+                    if (incr_[s * 6].empty()) continue;
+                    for (int c = 0; c < 6; ++c) {
+                        auto& dst = incr_[s * 6 + static_cast<std::size_t>(c)];
+                        if (!live_[s]) std::fill(dst.begin(), dst.begin() + static_cast<long>(n), 0.0);
+                        out.increments[s][c] = dst.data();
+                    }
+                }
+                for (std::size_t t = 0; t < leg_sources_[leg_].size(); ++t) {
+                    const std::size_t s = leg_sources_[leg_][t];
+                    if (incr_[s * 6].empty() || t >= raw.increments.size() || !raw.increments[t][0]) continue;
+                    for (int c = 0; c < 6; ++c)
+                        std::copy(raw.increments[t][c] + skip, raw.increments[t][c] + skip + n,
+                                  incr_[s * 6 + static_cast<std::size_t>(c)].begin());
                 }
             }
             return true;

@@ -87,6 +87,7 @@ private:
     std::vector<double> total_[6];
     std::vector<std::vector<double>> per_term_; // [source * 6 + c][j]
     std::vector<std::vector<double>> vec_;      // [source * 3 + c][j]
+    std::vector<std::vector<double>> incr_;     // [source * 6 + c][j], random sources
     std::vector<std::string> warnings_;
 };
 

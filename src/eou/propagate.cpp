@@ -74,7 +74,12 @@ bool Propagator::Impl::next(Block& block) {
         const bool want_vec = options.term_vectors && single_vector(pl);
         if (want_vec)
             for (int c = 0; c < 3; ++c) vec[c] = term_vec[t * 3 + c].data();
-        accumulate(pl, count, options.per_term ? out : nullptr, want_vec ? vec : nullptr);
+        double* incr[6] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+        const bool want_incr = options.term_vectors && random_vectors(pl);
+        if (want_incr)
+            for (int c = 0; c < 6; ++c) incr[c] = incr_vec[t * 6 + static_cast<std::size_t>(c)].data();
+        accumulate(pl, count, options.per_term ? out : nullptr, want_vec ? vec : nullptr,
+                   want_incr ? incr : nullptr);
     }
 
     block.first = first;
@@ -93,6 +98,11 @@ bool Propagator::Impl::next(Block& block) {
         for (std::size_t t = 0; t < plans.size(); ++t)
             if (single_vector(plans[t]))
                 for (int c = 0; c < 3; ++c) block.term_vector[t][c] = term_vec[t * 3 + c].data();
+        block.increments.assign(plans.size(), {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr});
+        for (std::size_t t = 0; t < plans.size(); ++t)
+            if (random_vectors(plans[t]))
+                for (int c = 0; c < 6; ++c)
+                    block.increments[t][c] = incr_vec[t * 6 + static_cast<std::size_t>(c)].data();
     }
     cursor += count;
     return true;

@@ -140,6 +140,12 @@ public:
         // options.term_vectors; all three null for terms that are not one vector (random,
         // XCL, section-split or exact random-walk terms), see has_term_vector().
         std::vector<std::array<const double*, 3>> term_vector;
+        // increments[t][c][j], only when options.term_vectors, for random terms (mode R and
+        // XCL): components 0-2 the N, E, V of e*_K (the station's error as it moves the station
+        // itself), 3-5 those of e_K (as it moves every later station, docs/error-model.md §2.3);
+        // XCL terms have e* = e. All six null for other terms. Pairs of wells that share stations
+        // (a parent and its sidetrack) need them for the shared random sources.
+        std::vector<std::array<const double*, 6>> increments;
     };
 
     // True when term t's covariance is e eᵀ of one vector exposed by options.term_vectors.

@@ -204,7 +204,11 @@ struct Propagator::Impl {
     std::vector<double> total[kComponents];
     std::vector<std::vector<double>> per_term; // [t * 6 + c][j]
     std::vector<std::vector<double>> term_vec; // [t * 3 + c][j], options.term_vectors only
+    std::vector<std::vector<double>> incr_vec; // [t * 6 + c][j], random terms, options.term_vectors
 
+    static bool random_vectors(const Plan& pl) {
+        return pl.random_including_k || pl.mode == Propagation::Random;
+    }
     static bool single_vector(const Plan& pl) {
         return !pl.random_including_k && pl.mode != Propagation::Random && !pl.exact_rw &&
                !pl.split_sections;
@@ -232,7 +236,8 @@ struct Propagator::Impl {
     bool next(Block& block);
 
     // Accumulation kernels (propagate_kernels.cpp).
-    void accumulate(Plan& pl, std::size_t count, double** out, double** vec = nullptr);
+    void accumulate(Plan& pl, std::size_t count, double** out, double** vec = nullptr,
+                    double** incr = nullptr);
     template <class Emit> void accumulate_exact_rw(Plan& pl, std::size_t count, Emit& emit);
     template <bool kSplit, bool kVec, class Emit>
     void accumulate_systematic(Plan& pl, std::size_t count, Emit& emit, double** vec);

@@ -98,7 +98,8 @@ void Propagator::Impl::accumulate_systematic(Plan &pl, std::size_t count, Emit &
 
 // docs/error-model.md §2.7: C for each station of the block, added to the totals (and stored per
 // term).
-void Propagator::Impl::accumulate(Plan &pl, std::size_t count, double **out, double **vec) {
+void Propagator::Impl::accumulate(Plan &pl, std::size_t count, double **out, double **vec,
+                                  double **incr) {
     const double sg = pl.sigma;
     double *tot[kComponents];
     for (int c = 0; c < kComponents; ++c)
@@ -124,6 +125,11 @@ void Propagator::Impl::accumulate(Plan &pl, std::size_t count, double **out, dou
         double *a = pl.acc;
         for (std::size_t j = 0; j < count; ++j) {
             const double e0 = sg * q[0][j], e1 = sg * q[1][j], e2 = sg * q[2][j];
+            if (incr) {
+                incr[0][j] = incr[3][j] = e0;
+                incr[1][j] = incr[4][j] = e1;
+                incr[2][j] = incr[5][j] = e2;
+            }
             a[0] += e0 * e0;
             a[1] += e1 * e1;
             a[2] += e2 * e2;
@@ -146,6 +152,14 @@ void Propagator::Impl::accumulate(Plan &pl, std::size_t count, double **out, dou
             const double e0 = sg * (pfd[0][j] * w + cpf[j] * q0);
             const double e1 = sg * (pfd[1][j] * w + cpf[j] * q1);
             const double e2 = sg * (pfd[2][j] * w + cpf[j] * q2);
+            if (incr) {
+                incr[0][j] = s0;
+                incr[1][j] = s1;
+                incr[2][j] = s2;
+                incr[3][j] = e0;
+                incr[4][j] = e1;
+                incr[5][j] = e2;
+            }
             a[0] += e0 * e0;
             a[1] += e1 * e1;
             a[2] += e2 * e2;

@@ -157,7 +157,15 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
     }
     for (auto& v : total) v.assign(bs, 0.0);
     if (options.per_term) per_term.assign(plans.size() * kComponents, std::vector<double>(bs));
-    if (options.term_vectors) term_vec.assign(plans.size() * 3, std::vector<double>(bs, 0.0));
+    if (options.term_vectors) {
+        term_vec.assign(plans.size() * 3, std::vector<double>(bs, 0.0));
+        std::size_t random = 0;
+        for (const Plan& pl : plans) random += random_vectors(pl) ? 1 : 0;
+        if (random > 0) incr_vec.assign(plans.size() * 6, std::vector<double>());
+        for (std::size_t t = 0; t < plans.size(); ++t)
+            if (random_vectors(plans[t]))
+                for (int c = 0; c < 6; ++c) incr_vec[t * 6 + static_cast<std::size_t>(c)].assign(bs, 0.0);
+    }
 }
 
 // Per-station trigonometry is evaluated once (four calls per station); the magnetic

@@ -116,4 +116,170 @@ SidetrackWell make_sidetrack(const Survey& parent, const WellTools& parent_tools
     return w;
 }
 
+namespace {
+
+// Everything one well's run gives the pair: rows, per-source covariances at the last shared
+// station, vectors at every station, and the random increments at the last shared station.
+struct PairRun {
+    std::vector<StationRow> rows;
+    std::vector<const ErrorTerm*> terms;
+    std::vector<std::size_t> legs;
+    std::vector<bool> has_vec;
+    std::vector<std::array<double, 6>> cov_m;  // [source] per-term covariance at m
+    std::vector<std::array<double, 6>> incr_m; // [source] e*_m, e_m (random sources)
+    std::vector<std::vector<std::array<double, 3>>> vec; // [source][station]
+};
+
+PairRun run_pair_well(const WellTools& t, const Survey& s, std::size_t m, const RunSettings& base) {
+    RunSettings rs = base;
+    rs.propagation.per_term = true;
+    rs.propagation.term_vectors = true;
+    WellRun run(t, s, rs);
+    PairRun r;
+    r.terms = run.terms();
+    for (std::size_t i = 0; i < r.terms.size(); ++i) {
+        r.legs.push_back(run.term_leg(i));
+        r.has_vec.push_back(run.has_term_vector(i));
+    }
+    const std::size_t n = r.terms.size();
+    r.cov_m.assign(n, {});
+    r.incr_m.assign(n, {});
+    r.vec.assign(n, std::vector<std::array<double, 3>>(s.size(), {0, 0, 0}));
+    WellRun::Block b;
+    while (run.next(b)) {
+        for (std::size_t j = 0; j < b.rows.size(); ++j) {
+            const std::size_t k = b.rows[j].index;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (r.has_vec[i] && !b.raw.term_vector.empty() && b.raw.term_vector[i][0])
+                    for (int c = 0; c < 3; ++c) r.vec[i][k][c] = b.raw.term_vector[i][c][j];
+                if (k != m) continue;
+                for (int c = 0; c < 6; ++c) r.cov_m[i][c] = b.raw.per_term[i][c][j];
+                if (i < b.raw.increments.size() && b.raw.increments[i][0])
+                    for (int c = 0; c < 6; ++c) r.incr_m[i][c] = b.raw.increments[i][c][j];
+            }
+        }
+        r.rows.insert(r.rows.end(), b.rows.begin(), b.rows.end());
+    }
+    return r;
+}
+
+bool random_term(const ErrorTerm& t) {
+    return t.propagation == Propagation::Random || t.weighting == Weighting::XCLH ||
+           t.weighting == Weighting::XCLA;
+}
+bool xcl_term(const ErrorTerm& t) {
+    return t.weighting == Weighting::XCLH || t.weighting == Weighting::XCLA;
+}
+
+void add_outer(std::array<double, 9>& m, const double* a, const double* b) {
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m[static_cast<std::size_t>(i * 3 + j)] += a[i] * b[j];
+}
+void add_cov(std::array<double, 9>& m, const std::array<double, 6>& c, double f = 1.0) {
+    const double full[9] = {c[0], c[3], c[4], c[3], c[1], c[5], c[4], c[5], c[2]};
+    for (int i = 0; i < 9; ++i) m[static_cast<std::size_t>(i)] += f * full[i];
+}
+
+} // namespace
+
+SharedWellPair::SharedWellPair(const WellTools& at, const Survey& a, const WellTools& bt,
+                               const Survey& b, std::size_t last_shared, const RunSettings& rs)
+    : m_(last_shared) {
+    if (m_ < 1 || m_ >= a.size() || m_ >= b.size())
+        throw InternalError("SharedWellPair: last shared station outside the wells");
+    for (std::size_t k = 0; k <= m_; ++k)
+        if (a.md[k] != b.md[k] || a.inc[k] != b.inc[k] || a.azi[k] != b.azi[k])
+            throw InputError({b.source, b.line_of(k), 0, "md"},
+                             "station " + std::to_string(k) + " is not the same in both wells; "
+                             "expected the wells to share their stations to the last shared one");
+    PairRun ra = run_pair_well(at, a, m_, rs), rb = run_pair_well(bt, b, m_, rs);
+    rows_a_ = std::move(ra.rows);
+    rows_b_ = std::move(rb.rows);
+    // The legs that measured shared stations: those up to the leg of station m.
+    const std::size_t last_leg = rows_a_[m_].leg;
+    if (rows_b_[m_].leg != last_leg)
+        throw InputError({b.source, 0, 0, ""}, "the two wells' legs differ above their last shared "
+                         "station; expected the sidetrack's legs there to be its parent's");
+    for (std::size_t l = 0; l <= last_leg && l < at.legs.size(); ++l)
+        if (l >= bt.legs.size() || at.legs[l].model != bt.legs[l].model)
+            throw InputError(bt.legs.size() > l ? bt.legs[l].where : SourceLocation{},
+                             "leg " + std::to_string(l + 1) + " is not the parent's leg; expected "
+                             "the sidetrack's legs above the kick-off to be its parent's");
+    if (at.tie_on.has_cov) {
+        const Cov6& c = at.tie_on.cov;
+        add_cov(fixed_, {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev});
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> vec_pairs; // (source in A, source in B)
+    for (std::size_t i = 0; i < ra.terms.size(); ++i) {
+        const ErrorTerm& t = *ra.terms[i];
+        auto wide_term = [](const ErrorTerm& e) {
+            return e.propagation == Propagation::Well || e.propagation == Propagation::Global;
+        };
+        const bool wide = wide_term(t);
+        if (!wide && ra.legs[i] > last_leg) continue; // measured below the shared part only
+        std::size_t j = rb.terms.size();
+        for (std::size_t u = 0; u < rb.terms.size(); ++u)
+            if (rb.terms[u]->code == t.code &&
+                (wide ? wide_term(*rb.terms[u]) : rb.legs[u] == ra.legs[i])) {
+                j = u;
+                break;
+            }
+        if (j == rb.terms.size()) continue; // not in B (a W/G code B's tools lack)
+        if (random_term(t)) {
+            const auto& ia = ra.incr_m[i];
+            const auto& ib = rb.incr_m[j];
+            if (xcl_term(t)) { // per interval, e* = e: Σ_{k<=m} e eᵀ is shared whole
+                add_cov(fixed_, ra.cov_m[i]);
+                continue;
+            }
+            // Σ_{k<m} e eᵀ = C(m) - e*_m e*_mᵀ, then the station-m cross terms.
+            add_cov(fixed_, ra.cov_m[i]);
+            const double* star = ia.data();
+            double neg[3] = {-star[0], -star[1], -star[2]};
+            add_outer(fixed_, neg, star);
+            add_outer(rr_, ia.data() + 3, ib.data() + 3);
+            add_outer(rs_, ia.data() + 3, ib.data());
+            add_outer(sr_, ia.data(), ib.data() + 3);
+            add_outer(ss_, ia.data(), ib.data());
+            continue;
+        }
+        if (!ra.has_vec[i] || !rb.has_vec[j])
+            throw ModelError(format_location(t.where) + (t.where.file.empty() ? "" : ": ") +
+                             "term " + t.code + " is shared by the two wells but its covariance is "
+                             "not one error vector (a random-walk or initialisation term split by "
+                             "gyro section), so their cross covariance is not computed; expected "
+                             "single-vector systematic terms above the kick-off");
+        vec_pairs.emplace_back(i, j);
+    }
+    pairs_ = vec_pairs.size();
+    va_.assign(rows_a_.size() * pairs_ * 3, 0.0);
+    vb_.assign(rows_b_.size() * pairs_ * 3, 0.0);
+    for (std::size_t p = 0; p < pairs_; ++p) {
+        for (std::size_t k = 0; k < rows_a_.size(); ++k)
+            for (int c = 0; c < 3; ++c) va_[(k * pairs_ + p) * 3 + c] = ra.vec[vec_pairs[p].first][k][c];
+        for (std::size_t k = 0; k < rows_b_.size(); ++k)
+            for (int c = 0; c < 3; ++c) vb_[(k * pairs_ + p) * 3 + c] = rb.vec[vec_pairs[p].second][k][c];
+    }
+}
+
+std::array<double, 9> SharedWellPair::cross(std::size_t p, std::size_t q) const {
+    if (p < m_ || q < m_ || p >= rows_a_.size() || q >= rows_b_.size())
+        throw InternalError("SharedWellPair::cross: stations above the last shared one");
+    std::array<double, 9> x = fixed_;
+    const auto& r = p > m_ ? (q > m_ ? rr_ : rs_) : (q > m_ ? sr_ : ss_);
+    for (int i = 0; i < 9; ++i) x[static_cast<std::size_t>(i)] += r[static_cast<std::size_t>(i)];
+    for (std::size_t s = 0; s < pairs_; ++s)
+        add_outer(x, &va_[(p * pairs_ + s) * 3], &vb_[(q * pairs_ + s) * 3]);
+    return x;
+}
+
+Cov6 SharedWellPair::relative(std::size_t p, std::size_t q) const {
+    const auto x = cross(p, q);
+    const Cov6& ca = rows_a_[p].cov;
+    const Cov6& cb = rows_b_[q].cov;
+    return {ca.nn + cb.nn - 2 * x[0], ca.ee + cb.ee - 2 * x[4], ca.vv + cb.vv - 2 * x[8],
+            ca.ne + cb.ne - (x[1] + x[3]), ca.nv + cb.nv - (x[2] + x[6]),
+            ca.ev + cb.ev - (x[5] + x[7])};
+}
+
 } // namespace eou

@@ -525,3 +525,160 @@ TEST(Sidetrack, InterpolatedKopLiesOnTheParentArc) {
 }
 
 } // namespace
+
+namespace {
+
+// The parent/sidetrack pair (docs/survey-program.md §5) against a Monte Carlo of the sources:
+// the parent's stations to the last shared one carry the same draws in both wells, S of the
+// shared legs and W/G are one draw each, the rest independent. Tools A (to 300 m), B below, and
+// the sidetrack's own leg A; kick-off at a parent station and between two.
+void check_pair_by_monte_carlo(double kop, bool random_only = false) {
+    const auto a = model(random_only ? "tests/data/program/mc-tool-r.yaml" : "tests/data/program/mc-tool-a.yaml");
+    const auto b = model(random_only ? "tests/data/program/mc-tool-r.yaml" : "tests/data/program/mc-tool-b.yaml");
+    eou::Survey parent, own;
+    parent.source = "parent";
+    own.source = "sidetrack";
+    for (int k = 0; k <= 30; ++k) {
+        parent.md.push_back(30.0 * k);
+        parent.inc.push_back((10.0 + 1.6 * k) * kDeg);
+        parent.azi.push_back((20.0 + 2.0 * k) * kDeg);
+    }
+    const double own_first = random_only ? kop + 10.0 : 460.0; // 10 m: another next interval
+    for (int k = 0; k <= 20; ++k) { // leaves the parent sharply (about 25° at once)
+        own.md.push_back(own_first + 30.0 * k);
+        own.inc.push_back((50.0 - 0.8 * k) * kDeg);
+        own.azi.push_back((75.0 - 3.0 * k) * kDeg);
+    }
+    const eou::WellTools pt = program({{&a, 300.0}, {&b, kInf}});
+    const auto side = eou::make_sidetrack(parent, pt, kop, own, program({{&a, kInf}}), {});
+    const std::size_t m = side.kop_interpolated ? side.kop_index - 1 : side.kop_index;
+    eou::RunSettings rs;
+    rs.method = eou::PositionMethod::BalancedTangential;
+    const eou::SharedWellPair pair(pt, parent, side.tools, side.survey, m, rs);
+    const eou::Survey &st = side.survey;
+
+    auto sigma = [](const eou::ToolModel &mod, const char *code) {
+        for (const auto &t : mod.terms)
+            if (t.code == code) return t.magnitude;
+        return 0.0;
+    };
+    // Leg and model of each station: parent legs (A to 300 m, B below); sidetrack below the KOP: A.
+    auto parent_model = [&](double md) -> const eou::ToolModel & { return md <= 300.0 ? a : b; };
+    auto position = [](const std::vector<double> &d, const std::vector<double> &i,
+                       const std::vector<double> &z, std::size_t upto) {
+        std::array<double, 3> r{0, 0, 0};
+        for (std::size_t k = 1; k <= upto; ++k) {
+            const double h = 0.5 * (d[k] - d[k - 1]);
+            r[0] += h * (std::sin(i[k - 1]) * std::cos(z[k - 1]) + std::sin(i[k]) * std::cos(z[k]));
+            r[1] += h * (std::sin(i[k - 1]) * std::sin(z[k - 1]) + std::sin(i[k]) * std::sin(z[k]));
+            r[2] += h * (std::cos(i[k - 1]) + std::cos(i[k]));
+        }
+        return r;
+    };
+    const std::vector<std::pair<std::size_t, std::size_t>> probes =
+        random_only ? std::vector<std::pair<std::size_t, std::size_t>>{{m, m}, {m + 1, m + 1}, {m + 3, m + 2}, {m, m + 2}}
+                    : std::vector<std::pair<std::size_t, std::size_t>>{
+                          {m, m}, {m, m + 4}, {m + 3, m}, {25, m + 10}, {30, st.size() - 1}};
+    const double lambda = 1e-5;
+    std::mt19937_64 rng(kop == 450.0 ? 7 : 11);
+    std::normal_distribution<double> z01;
+    const int samples = 40000;
+    std::vector<std::array<double, 9>> m2(probes.size(), std::array<double, 9>{});
+    std::vector<std::array<double, 9>> mx(probes.size(), std::array<double, 9>{}); // E[ΔrA ΔrBᵀ]
+    std::vector<double> da(parent.size()), ia(parent.size()), aa(parent.size());
+    std::vector<double> db(st.size()), ib(st.size()), ab(st.size());
+    std::vector<double> rr(parent.size()), ri(parent.size());
+    for (int it = 0; it < samples; ++it) {
+        const double s1 = z01(rng), s2 = z01(rng), s3 = z01(rng), w = z01(rng), g = z01(rng);
+        for (std::size_t k = 0; k < parent.size(); ++k) {
+            rr[k] = z01(rng);
+            ri[k] = z01(rng);
+        }
+        // r: the station's depth draw; r2: its inclination draw (T-RI, random tools only).
+        auto perturb = [&](const eou::ToolModel &mod, double md, double r, double r2, double s,
+                           double &d, double &i, double &z) {
+            d += lambda * (sigma(mod, "T-R") * r + sigma(mod, "T-G") * md * g);
+            i += lambda * (sigma(mod, "T-S") * s + sigma(mod, "T-RI") * r2);
+            z += lambda * sigma(mod, "T-W") * w;
+        };
+        for (std::size_t k = 0; k < parent.size(); ++k) {
+            da[k] = parent.md[k];
+            ia[k] = parent.inc[k];
+            aa[k] = parent.azi[k];
+            if (k == 0) continue;
+            const auto &mod = parent_model(parent.md[k]);
+            perturb(mod, parent.md[k], rr[k], ri[k], &mod == &a ? s1 : s2, da[k], ia[k], aa[k]);
+        }
+        for (std::size_t k = 0; k < st.size(); ++k) {
+            db[k] = st.md[k];
+            ib[k] = st.inc[k];
+            ab[k] = st.azi[k];
+            if (k == 0) continue;
+            if (k <= m) { // shared station: the parent's draws
+                db[k] = da[k];
+                ib[k] = ia[k];
+                ab[k] = aa[k];
+            } else if (k == side.kop_index) { // interpolated KOP: parent's leg, own R draw
+                const auto &mod = parent_model(st.md[k]);
+                const double r1 = z01(rng), r2 = z01(rng);
+                perturb(mod, st.md[k], r1, r2, &mod == &a ? s1 : s2, db[k], ib[k], ab[k]);
+            } else {
+                const double r1 = z01(rng), r2 = z01(rng);
+                perturb(a, st.md[k], r1, r2, s3, db[k], ib[k], ab[k]);
+            }
+        }
+        for (std::size_t p = 0; p < probes.size(); ++p) {
+            const auto [pa, qb] = probes[p];
+            const auto ra1 = position(da, ia, aa, pa), ra0 = position(parent.md, parent.inc, parent.azi, pa);
+            const auto rb1 = position(db, ib, ab, qb), rb0 = position(st.md, st.inc, st.azi, qb);
+            double e[3], ea[3], eb[3];
+            for (int c = 0; c < 3; ++c) {
+                ea[c] = (ra1[c] - ra0[c]) / lambda;
+                eb[c] = (rb1[c] - rb0[c]) / lambda;
+                e[c] = ea[c] - eb[c];
+            }
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    m2[p][i * 3 + j] += e[i] * e[j];
+                    mx[p][i * 3 + j] += ea[i] * eb[j];
+                }
+        }
+    }
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+        const auto [pa, qb] = probes[p];
+        const eou::Cov6 c = pair.relative(pa, qb);
+        const double an[3][3] = {{c.nn, c.ne, c.nv}, {c.ne, c.ee, c.ev}, {c.nv, c.ev, c.vv}};
+        for (int i = 0; i < 3; ++i)
+            for (int j = i; j < 3; ++j) {
+                const double mc = m2[p][i * 3 + j] / samples;
+                const double se = std::sqrt((an[i][i] * an[j][j] + an[i][j] * an[i][j]) / samples);
+                EXPECT_NEAR(mc, an[i][j], 4.5 * se + 1e-12)
+                    << "KOP " << kop << ", parent station " << pa << ", sidetrack station " << qb
+                    << ", component " << i << j;
+            }
+        // The cross covariance itself, component by component.
+        const auto x = pair.cross(pa, qb);
+        const eou::Cov6 &ca = pair.rows_a()[pa].cov, &cb = pair.rows_b()[qb].cov;
+        const double va[3] = {ca.nn, ca.ee, ca.vv}, vb[3] = {cb.nn, cb.ee, cb.vv};
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                const double xv = x[static_cast<std::size_t>(i * 3 + j)];
+                const double se = std::sqrt((va[i] * vb[j] + xv * xv) / samples);
+                EXPECT_NEAR(mx[p][i * 3 + j] / samples, xv, 4.5 * se + 1e-12)
+                    << "cross, KOP " << kop << ", stations " << pa << "/" << qb << ", " << i << j;
+            }
+    }
+    if (!side.kop_interpolated) {
+        // At the KOP both wells are one point with one error: the relative covariance is 0.
+        const eou::Cov6 z = pair.relative(m, m);
+        for (double v : {z.nn, z.ee, z.vv, z.ne, z.nv, z.ev}) EXPECT_NEAR(v, 0.0, 1e-12);
+    }
+}
+
+TEST(SidetrackPair, RelativeCovarianceMatchesAMonteCarloKopAtAStation) { check_pair_by_monte_carlo(450.0); }
+TEST(SidetrackPair, RelativeCovarianceMatchesAMonteCarloKopBetweenStations) { check_pair_by_monte_carlo(437.0); }
+// Random errors only, kicked off near the top: the shared random sources (and the different
+// error of the last shared station, whose next interval differs) dominate the cross covariance.
+TEST(SidetrackPair, SharedRandomSourcesMatchAMonteCarlo) { check_pair_by_monte_carlo(60.0, true); }
+
+} // namespace
