@@ -32,14 +32,7 @@ void Propagator::Impl::push(const WellGeometry& more) {
     append(own.time_h, more.time_h);
 }
 
-bool Propagator::Impl::next(Block& block) {
-    // Station k needs station k + 1 (the F_k term), so a streaming window that may still
-    // grow holds its last station back.
-    const std::size_t avail = well.end();
-    const std::size_t n = complete ? avail : (avail > 0 ? avail - 1 : 0);
-    if (cursor >= n) return false;
-    const std::size_t first = cursor;
-    const std::size_t count = std::min(options.block_size, n - first);
+void Propagator::Impl::compute(std::size_t first, std::size_t count) {
     load_geometry(first, count);
     for (auto& v : total) std::fill(v.begin(), v.begin() + static_cast<long>(count), 0.0);
     const StationBlock sb = station_block(count);
@@ -69,7 +62,9 @@ bool Propagator::Impl::next(Block& block) {
             for (int c = 0; c < 3; ++c) vec[c] = term_vec[t * 3 + c].data();
         accumulate(pl, count, options.per_term ? out : nullptr, want_vec ? vec : nullptr);
     }
+}
 
+void Propagator::Impl::expose(Block& block, std::size_t first, std::size_t count) {
     block.first = first;
     block.count = count;
     for (int c = 0; c < kComponents; ++c) block.total[c] = total[c].data();
@@ -87,8 +82,88 @@ bool Propagator::Impl::next(Block& block) {
             if (single_vector(plans[t]))
                 for (int c = 0; c < 3; ++c) block.term_vector[t][c] = term_vec[t * 3 + c].data();
     }
+}
+
+bool Propagator::Impl::next(Block& block) {
+    // Station k needs station k + 1 (the F_k term), so a streaming window that may still
+    // grow holds its last station back.
+    const std::size_t avail = well.end();
+    const std::size_t n = complete ? avail : (avail > 0 ? avail - 1 : 0);
+    if (newest_given && cursor < n) {
+        // Yielded by next_newest() without its successor: computed again, now with it, to
+        // carry the running sums past it (its own row is the same, see next_newest()).
+        compute(cursor, 1);
+        ++cursor;
+        newest_given = false;
+    }
+    if (cursor >= n) return false;
+    const std::size_t first = cursor;
+    const std::size_t count = std::min(options.block_size, n - first);
+    compute(first, count);
+    expose(block, first, count);
     cursor += count;
     return true;
+}
+
+// docs/error-model.md §2.3, §2.5: the covariance at station K uses e_k of the stations k < K
+// (P_k + F_k: stations k - 1, k, k + 1, all <= K) and e*_K = σ P_K w_K (stations K - 1, K).
+// Every weight at K -- pointwise, formula, XCL (§2.6), continuous gyro clock and sections
+// (§4.5, §4.6), carry crossings, the singular vectors of §2.4 (which use D_K - D_{K-1} in
+// e*_K) -- reads stations K - 1 and K only; F_K (station K + 1) enters only the running sums
+// carried to stations beyond K. So the newest station's row is final when it arrives: it is
+// computed with the running state saved, the state restored, and next() computes it again
+// once its successor is known (same row, now also advancing the sums).
+bool Propagator::Impl::next_newest(Block& block) {
+    if (complete) return next(block);
+    const std::size_t avail = well.end();
+    if (newest_given || avail == 0 || cursor + 1 != avail) return false;
+    save_state();
+    const std::size_t nwarn = warnings.size();
+    compute(cursor, 1);
+    restore_state();
+    warnings.resize(nwarn); // given again, once, when the station is computed for good
+    expose(block, cursor, 1);
+    newest_given = true;
+    return true;
+}
+
+void Propagator::Impl::save_state() {
+    saved.resize(plans.size());
+    for (std::size_t t = 0; t < plans.size(); ++t) {
+        const Plan& p = plans[t];
+        PlanState& st = saved[t];
+        std::copy(p.acc, p.acc + kComponents, st.acc);
+        std::copy(p.s, p.s + 3, st.s);
+        std::copy(p.rw_h, p.rw_h + 3, st.rw_h);
+        std::copy(p.rw_m, p.rw_m + 6, st.rw_m);
+        std::copy(p.rw_g, p.rw_g + 3, st.rw_g);
+        st.h = p.h;
+        st.rw_s0 = p.rw_s0;
+        st.fwd = p.fwd;
+        st.fwi = p.fwi;
+        st.fwa = p.fwa;
+        st.above = p.above;
+        st.warned = p.warned;
+    }
+}
+
+void Propagator::Impl::restore_state() {
+    for (std::size_t t = 0; t < plans.size(); ++t) {
+        Plan& p = plans[t];
+        const PlanState& st = saved[t];
+        std::copy(st.acc, st.acc + kComponents, p.acc);
+        std::copy(st.s, st.s + 3, p.s);
+        std::copy(st.rw_h, st.rw_h + 3, p.rw_h);
+        std::copy(st.rw_m, st.rw_m + 6, p.rw_m);
+        std::copy(st.rw_g, st.rw_g + 3, p.rw_g);
+        p.h = st.h;
+        p.rw_s0 = st.rw_s0;
+        p.fwd = st.fwd;
+        p.fwi = st.fwi;
+        p.fwa = st.fwa;
+        p.above = st.above;
+        p.warned = st.warned;
+    }
 }
 
 void throw_non_finite(const std::string& file, int line, double md, double inc,
@@ -125,6 +200,8 @@ Propagator::~Propagator() = default;
 const std::vector<const ErrorTerm*>& Propagator::terms() const { return impl_->terms; }
 
 bool Propagator::next(Block& block) { return impl_->next(block); }
+
+bool Propagator::next_newest(Block& block) { return impl_->next_newest(block); }
 
 bool Propagator::has_term_vector(std::size_t t) const {
     return t < impl_->plans.size() && Impl::single_vector(impl_->plans[t]);

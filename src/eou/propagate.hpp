@@ -132,6 +132,14 @@ public:
     // Computes the next block; false when every station has been produced.
     bool next(Block& block);
 
+    // Streaming, for following a survey as it is drilled: once next() has produced every
+    // station but the newest (the last one pushed), yields that station alone (count 1),
+    // before its successor is known. Its row is final and bit-identical to the whole-well
+    // result: the covariance at K needs stations <= K only (docs/error-model.md §2.3, §2.5;
+    // see propagate.cpp). next() does not yield it again. False when next() still has
+    // stations to give or the newest was given already; after finish(), the same as next().
+    bool next_newest(Block& block);
+
     // Warnings collected so far (e.g. formula values replaced by 0 at singular stations).
     const std::vector<std::string>& warnings() const;
 

@@ -230,6 +230,21 @@ struct Propagator::Impl {
     // Block loop and streaming window (propagate.cpp).
     void push(const WellGeometry& more);
     bool next(Block& block);
+    bool next_newest(Block& block);
+    void compute(std::size_t first, std::size_t count); // stations [first, first + count)
+    void expose(Block& block, std::size_t first, std::size_t count);
+
+    // next_newest(): the running state of every plan, saved before the newest station is
+    // computed and restored after, so that the station is computed again, now with its
+    // successor, when next() reaches it (every field of Plan that compute() changes).
+    struct PlanState {
+        double acc[kComponents], s[3], h, rw_s0, rw_h[3], rw_m[6], rw_g[3], fwd, fwi, fwa;
+        bool above, warned;
+    };
+    std::vector<PlanState> saved;
+    bool newest_given = false; // station `cursor` was already yielded by next_newest()
+    void save_state();
+    void restore_state();
 
     // Accumulation kernels (propagate_kernels.cpp).
     void accumulate(Plan& pl, std::size_t count, double** out, double** vec = nullptr);

@@ -73,7 +73,7 @@ struct WellRun::Impl {
         for (auto *v : {&chunk.md, &chunk.inc, &chunk.azi, &chunk.tvd, &chunk.time_s})
             v->clear();
         chunk.line.clear();
-        const std::size_t got = source->read(chunk, kStreamChunk);
+        const std::size_t got = source->read(chunk, settings.follow ? 1 : kStreamChunk);
         if (got > 0) {
             prep.add(chunk, geometry, positions);
             window.append(chunk, positions);
@@ -85,6 +85,8 @@ struct WellRun::Impl {
     bool next_raw(Propagator::Block &b) {
         for (;;) {
             if (prop->next(b))
+                return true;
+            if (settings.follow && source && prop->next_newest(b))
                 return true;
             if (!source || source->done())
                 return false;

@@ -41,6 +41,11 @@ struct RunSettings {
     // covariance ("the covariance of model X").
     std::string source_name;
     std::string covariance_name = "the covariance";
+    // Streaming only: read the source one station at a time and give each station's row as
+    // soon as it is read, before its successor (following a survey as it is drilled; the rows
+    // are bit-identical to the other forms, Propagator::next_newest). next() then yields
+    // blocks of one row and blocks in StationSource::read while the source waits for input.
+    bool follow = false;
 };
 
 // Survey stations arriving in chunks (e.g. a CSV reader). header(): source, metadata,

@@ -164,6 +164,75 @@ TEST_P(Streaming, ChunkedEqualsWholeBitForBit) {
     }
 }
 
+// Following a survey (eou run --follow): each station's row is wanted when the station arrives,
+// before its successor. Propagator::next_newest() must give exactly the whole-well numbers
+// (docs/error-model.md §2.5: C_K needs stations <= K), and next() must not give it again.
+// With and without the exact random-walk propagation of docs/error-model.md §4.8.
+TEST_P(Streaming, NewestStationOnArrivalEqualsWholeBitForBit) {
+    const Case c = GetParam();
+    for (bool exact_rw : {false, true}) {
+        SCOPED_TRACE(exact_rw ? "exact random walk" : "default random walk");
+        ToolModel m = io::load_ipm_yaml_file(source_path(c.model));
+        if (exact_rw) m.parameters.gyro.random_walk_propagation = RandomWalkPropagation::Exact;
+        PropagationOptions o;
+        o.per_term = true;
+        if (std::string(c.model).find("gyro-ns-ct") != std::string::npos && !c.time_stamps)
+            o.time.running_speed = 1000.0;
+        const std::string text = survey_text(c);
+        const Whole ref = whole(m, text, o);
+        const std::size_t n = ref.survey.size();
+        std::istringstream in(text);
+        io::SurveyCsvReader reader(in, "s.csv");
+        WellPreparer prep(m, reader.header(), params(), PositionMethod::MinimumCurvature);
+        std::optional<Propagator> prop;
+        Survey part;
+        WellGeometry g;
+        Positions pos;
+        std::size_t read = 0, produced = 0;
+        auto check = [&](const Propagator::Block& b) {
+            ASSERT_EQ(b.first, produced);
+            for (std::size_t j = 0; j < b.count; ++j) {
+                const std::size_t k = b.first + j;
+                const Cov6 t = ref.result.total.at(k);
+                const double want[6] = {t.nn, t.ee, t.vv, t.ne, t.nv, t.ev};
+                for (int comp = 0; comp < 6; ++comp) {
+                    ASSERT_EQ(b.total[comp][j], want[comp]) << "station " << k;
+                    for (std::size_t term = 0; term < b.per_term.size(); ++term) {
+                        const Cov6 pt = ref.result.per_term[term].at(k);
+                        const double pw[6] = {pt.nn, pt.ee, pt.vv, pt.ne, pt.nv, pt.ev};
+                        ASSERT_EQ(b.per_term[term][comp][j], pw[comp])
+                            << "station " << k << " term " << term;
+                    }
+                }
+            }
+            produced += b.count;
+        };
+        Propagator::Block b;
+        while (true) {
+            part = Survey{};
+            const std::size_t got = reader.read(part, 1);
+            if (got > 0) {
+                prep.add(part, g, pos);
+                read += got;
+                if (!prop) prop.emplace(m, g, prep.params(), o, Propagator::Streaming{});
+                else prop->push(g);
+                EXPECT_FALSE(prop->next(b)) << "next() gives nothing held back";
+                ASSERT_TRUE(prop->next_newest(b)) << "station " << read - 1;
+                ASSERT_EQ(b.count, 1u);
+                check(b);
+                if (::testing::Test::HasFatalFailure()) return;
+                EXPECT_FALSE(prop->next_newest(b)) << "the newest station is given once";
+                EXPECT_EQ(produced, read);
+            }
+            if (reader.done()) break;
+        }
+        prop->finish();
+        EXPECT_FALSE(prop->next(b)) << "nothing is given twice";
+        EXPECT_EQ(produced, n);
+        EXPECT_EQ(prop->warnings(), ref.result.warnings);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Models, Streaming,
     ::testing::Values(Case{"models/iscwsa-mwd-rev5.yaml", "surveys/iscwsa-1.csv", false},
