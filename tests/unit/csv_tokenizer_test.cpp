@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -166,3 +168,45 @@ TEST(CsvTokenizer, ReadersRefuseDevZeroWithALocation) {
 }
 
 } // namespace
+
+namespace {
+
+// A byte source that hands out at most `step` bytes per call and counts the calls, like a pipe
+// fed a few bytes at a time (eou run --follow).
+struct Trickle {
+    std::string text;
+    std::size_t pos = 0, step = 1, calls = 0;
+    std::size_t operator()(char *dst, std::size_t n) {
+        ++calls;
+        const std::size_t k = std::min({n, step, text.size() - pos});
+        std::memcpy(dst, text.data() + pos, k);
+        pos += k;
+        return k;
+    }
+};
+
+} // namespace
+
+TEST(CsvTokenizer, ReadSomeSourceGivesEachLineOnceItsNewlineIsRead) {
+    const std::string text = "\xEF\xBB\xBFmd,inc\r\n0,0\n\n10,1.5\r\n20,3";
+    for (std::size_t step : {1u, 2u, 5u, 1000u}) {
+        SCOPED_TRACE("step " + std::to_string(step));
+        auto src = std::make_shared<Trickle>();
+        src->text = text;
+        src->step = step;
+        LineReader r([src](char *d, std::size_t n) { return (*src)(d, n); }, "t.csv");
+        std::vector<std::string> got;
+        std::string_view line;
+        std::size_t line_end = 0; // offset just past the newline of the line returned
+        while (r.next(line)) {
+            got.emplace_back(line);
+            EXPECT_EQ(r.line_number(), static_cast<std::int64_t>(got.size()));
+            const std::size_t nl = text.find('\n', line_end);
+            line_end = nl == std::string::npos ? text.size() : nl + 1;
+            // Nothing was read beyond the block holding the newline: the line came as soon as
+            // it was complete, without waiting for more input.
+            EXPECT_LT(src->pos, line_end + step) << "line " << got.size();
+        }
+        EXPECT_EQ(got, (std::vector<std::string>{"md,inc", "0,0", "", "10,1.5", "20,3"}));
+    }
+}

@@ -30,6 +30,11 @@ LineReader::LineReader(std::istream &in, std::string name, std::size_t max_line)
     in_ = &in;
 }
 
+LineReader::LineReader(ReadSome read_some, std::string name, std::size_t max_line)
+    : LineReader(std::move(name), max_line) {
+    read_some_ = std::move(read_some);
+}
+
 std::unique_ptr<LineReader> LineReader::open(const std::string &path,
                                              const std::string &open_error,
                                              std::size_t max_line) {
@@ -50,6 +55,8 @@ LineReader::~LineReader() {
 }
 
 std::size_t LineReader::fill(char *dst, std::size_t n) {
+    if (read_some_)
+        return read_some_(dst, n);
     if (fd_ >= 0) {
         for (;;) {
             const ssize_t got = ::read(fd_, dst, n);

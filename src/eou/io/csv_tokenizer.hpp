@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <memory>
 #include <optional>
@@ -35,6 +36,12 @@ public:
     LineReader(std::istream &in, std::string name, std::size_t max_line = kMaxLineBytes);
     // From a file opened by path with read(2) (no iostream layer). Throws InputError
     // "cannot open ..." with `open_error` as the message when the file cannot be opened.
+    // From a function that reads some bytes: it stores up to n bytes at dst and returns how
+    // many (fewer than n whenever that is all there is, at least 1 unless the input has ended),
+    // 0 at the end. A line is returned as soon as its newline has been read, so a reader fed
+    // line by line (a pipe, a growing file) sees each line when it is complete.
+    using ReadSome = std::function<std::size_t(char *dst, std::size_t n)>;
+    LineReader(ReadSome read_some, std::string name, std::size_t max_line = kMaxLineBytes);
     static std::unique_ptr<LineReader> open(const std::string &path,
                                             const std::string &open_error = "cannot open the file",
                                             std::size_t max_line = kMaxLineBytes);
@@ -59,6 +66,7 @@ private:
     std::size_t fill(char *dst, std::size_t n);
 
     std::istream *in_ = nullptr;
+    ReadSome read_some_;
     int fd_ = -1;
     std::string name_;
     std::size_t max_line_;

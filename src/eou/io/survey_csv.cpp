@@ -125,7 +125,7 @@ std::optional<AzimuthReference> parse_azimuth_reference(const std::string& s) {
 }
 
 struct SurveyCsvReader::Impl {
-    std::istream& in;
+    std::istream* in = nullptr; // null with a ReadSome source
     LineReader lines;
     SurveyReadOptions options;
     Survey header;
@@ -144,10 +144,16 @@ struct SurveyCsvReader::Impl {
     std::size_t count = 0;
 
     Impl(std::istream& is, std::string name, const SurveyReadOptions& opt)
-        : in(is), lines(is, name), options(opt) {
+        : in(&is), lines(is, name), options(opt) {
         header.source = std::move(name);
         read_header();
     }
+    Impl(LineReader::ReadSome rs, std::string name, const SurveyReadOptions& opt)
+        : lines(std::move(rs), name), options(opt) {
+        header.source = std::move(name);
+        read_header();
+    }
+    bool read_failed() const { return (in && in->bad()) || lines.bad(); }
 
     void error(int ln, int col, const std::string& field, const std::string& msg) {
         if (errors.size() < kMaxErrors)
@@ -266,7 +272,7 @@ struct SurveyCsvReader::Impl {
                                        : col_ref                 ? *col_ref
                                                                  : AzimuthReference::True;
         }
-        if (in.bad() || lines.bad()) error(lineno, 0, "", "read error");
+        if (read_failed()) error(lineno, 0, "", "read error");
         if (!have_header && errors.empty())
             error(lineno > 0 ? lineno : 1, 1, "", "no header row; expected a header such as md,inc,azi");
         if (!errors.empty()) throw InputErrors(std::move(errors));
@@ -341,13 +347,21 @@ struct SurveyCsvReader::Impl {
                 continue;
             }
             if (row(out)) ++appended;
+            if (!errors.empty() && options.row_errors == RowErrorPolicy::Stop)
+                throw InputErrors(std::move(errors));
+            if (!errors.empty() && options.row_errors == RowErrorPolicy::Skip) {
+                for (const InputError& e : errors)
+                    if (options.skipped) options.skipped(e);
+                errors.clear();
+                continue;
+            }
             if (errors.size() >= kMaxErrors) throw InputErrors(std::move(errors));
             // After an error the rest of the input is checked (up to 20 errors) and then
             // reported; nothing more is delivered.
             if (!errors.empty()) max_stations = static_cast<std::size_t>(-1);
         }
         if (done) {
-            if (in.bad() || lines.bad()) error(lineno, 0, "", "read error");
+            if (read_failed()) error(lineno, 0, "", "read error");
             else if (errors.empty() && count == 0) error(lineno, 1, "", "no stations; expected at least the tie-on row");
             if (!errors.empty()) throw InputErrors(std::move(errors));
         }
@@ -357,6 +371,9 @@ struct SurveyCsvReader::Impl {
 
 SurveyCsvReader::SurveyCsvReader(std::istream& in, std::string name, const SurveyReadOptions& options)
     : impl_(std::make_unique<Impl>(in, std::move(name), options)) {}
+SurveyCsvReader::SurveyCsvReader(ReadSome read_some, std::string name,
+                                 const SurveyReadOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(read_some), std::move(name), options)) {}
 SurveyCsvReader::~SurveyCsvReader() = default;
 const Survey& SurveyCsvReader::header() const { return impl_->header; }
 DepthUnit SurveyCsvReader::depth_unit() const { return impl_->depth_unit; }

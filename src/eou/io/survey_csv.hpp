@@ -1,9 +1,11 @@
 // Survey CSV reader (docs/cli.md "Survey CSV (input)" and "Well parameters").
 #pragma once
 
+#include "eou/error.hpp"
 #include "eou/survey.hpp"
 
 #include <fstream>
+#include <functional>
 #include <istream>
 #include <memory>
 #include <optional>
@@ -14,9 +16,18 @@ namespace eou::io {
 
 enum class DepthUnit { Metre, Foot, UsFoot };
 
+// What a streaming reader does with a bad row: Collect (batch: check the rest, report up to 20
+// errors together at the end, deliver nothing after the first), Stop (throw at the first bad
+// row, for a live stream that has no end to wait for) or Skip (tell `skipped` and go on with
+// the next row; the bad row is not delivered and the next row is checked against the last
+// good one).
+enum class RowErrorPolicy { Collect, Stop, Skip };
+
 struct SurveyReadOptions {
     std::optional<DepthUnit> depth_unit;              // --depth-unit (overrides the file)
     std::optional<AzimuthReference> azimuth_reference; // --azimuth-reference
+    RowErrorPolicy row_errors = RowErrorPolicy::Collect;
+    std::function<void(const InputError&)> skipped; // RowErrorPolicy::Skip
 };
 
 struct SurveyReadResult {
@@ -32,6 +43,13 @@ struct SurveyReadResult {
 class SurveyCsvReader {
 public:
     SurveyCsvReader(std::istream& in, std::string name, const SurveyReadOptions& options = {});
+    // From a byte source read as it comes: each row is parsed as
+    // soon as its line is complete (eou run --follow).
+    // read_some(dst, n): up to n bytes stored at dst, how many returned (at least 1 unless the
+    // input has ended, 0 at the end), the type of io::LineReader::ReadSome.
+    using ReadSome = std::function<std::size_t(char* dst, std::size_t n)>;
+    SurveyCsvReader(ReadSome read_some, std::string name,
+                    const SurveyReadOptions& options = {});
     ~SurveyCsvReader();
     SurveyCsvReader(const SurveyCsvReader&) = delete;
     SurveyCsvReader& operator=(const SurveyCsvReader&) = delete;

@@ -345,6 +345,11 @@ void TableWriter::finish() {
     flush();
 }
 
+void TableWriter::flush_rows() {
+    flush();
+    out_.flush();
+}
+
 void TableWriter::flush() {
     out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
     buf_.clear();

@@ -61,6 +61,8 @@ public:
     void row(const std::vector<Cell>& cells);
     // Closes the document and flushes; no row may follow.
     void finish();
+    // Writes the rows so far to the stream and flushes it (a followed run, row by row).
+    void flush_rows();
 
 private:
     void start_cell();
