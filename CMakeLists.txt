@@ -158,6 +158,7 @@ set(EOU_CLI_SOURCES
   src/cli/cmd_report.cpp
   src/cli/cmd_run.cpp
   src/cli/cmd_survey.cpp
+  src/cli/follow.cpp
   src/cli/magnetic_options.cpp
   src/cli/memory_limit.cpp
   src/cli/overlap_io.cpp
@@ -220,6 +221,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/exit_code_test.cpp
     tests/unit/facade_test.cpp
     tests/unit/filtered_azimuth_test.cpp
+    tests/unit/follow_test.cpp
     tests/unit/formula_test.cpp
     tests/unit/fusion_test.cpp
     tests/unit/fuzz_regression_test.cpp

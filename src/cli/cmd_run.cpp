@@ -1,5 +1,7 @@
-// eou run -- docs/cli.md "eou run". Streams the station table block by block.
+// eou run -- docs/cli.md "eou run". Streams the station table block by block; --follow writes
+// each row as its station arrives (follow.hpp, docs/cli.md "Following a survey").
 #include "cli/app.hpp"
+#include "cli/follow.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
 
@@ -16,13 +18,19 @@
 #include "eou/validity.hpp"
 #include "eou/well.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <iostream>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace eou::cli {
 
@@ -36,6 +44,7 @@ struct RunOptions {
     bool strict = false; // refuse stations outside the model's validity (validity.hpp)
     std::string filtered_azimuth;
     WellOptions well;
+    FollowOptions live; // --follow, --idle-timeout, --on-error, --tolerance, --alert-exec
 };
 
 // The survey CSV reader as the façade's station source; draws the progress bar between chunks.
@@ -53,6 +62,18 @@ public:
 private:
     io::SurveyCsvFile& file_;
     Progress& bar_;
+};
+
+// A followed survey's reader as the façade's station source (no progress bar).
+class FollowedStations : public StationSource {
+public:
+    explicit FollowedStations(io::SurveyCsvReader& r) : r_(r) {}
+    const Survey& header() const override { return r_.header(); }
+    std::size_t read(Survey& chunk, std::size_t max) override { return r_.read(chunk, max); }
+    bool done() const override { return r_.done(); }
+
+private:
+    io::SurveyCsvReader& r_;
 };
 
 std::string deg_text(double rad) { return io::number_text(rad / units::kDeg, 10); }
@@ -77,12 +98,38 @@ int execute(const RunOptions& o, Context& ctx) {
     }
     // Streaming: the survey is read, prepared and propagated in chunks (run.hpp), and rows are
     // written as they are computed, so memory does not grow with the number of stations.
-    io::SurveyCsvFile source(o.survey, ctx.in, o.well.read_options());
-    io::SurveyCsvReader& reader = source.reader();
+    // Following (--follow, or stdin on a terminal): read as it arrives, one row per station.
+    const bool follow = o.live.follow || (o.survey == "-" && &ctx.in == &std::cin && ::isatty(0));
+    LiveTolerance live(o.live);
+    if (live.active() && o.per_term)
+        throw Error("--tolerance judges the station table; it cannot be combined with --per-term");
+    io::SurveyReadOptions ro = o.well.read_options();
+    if (o.live.on_error == "skip") {
+        ro.row_errors = io::RowErrorPolicy::Skip;
+        ro.skipped = [&ctx](const InputError& e) {
+            ctx.warn(std::string(e.what()) + " (row skipped: --on-error skip)");
+        };
+    } else if (o.live.on_error == "stop" || follow) {
+        ro.row_errors = io::RowErrorPolicy::Stop;
+    }
+    std::optional<io::SurveyCsvFile> source;
+    std::unique_ptr<FollowInput> input;
+    std::unique_ptr<io::SurveyCsvReader> followed;
+    if (follow) {
+        input = std::make_unique<FollowInput>(o.survey, ctx.in, o.live.idle_timeout);
+        FollowInput* in = input.get();
+        followed = std::make_unique<io::SurveyCsvReader>(
+            [in](char* dst, std::size_t n) { return in->read_some(dst, n); }, in->name(), ro);
+    } else {
+        source.emplace(o.survey, ctx.in, ro);
+    }
+    io::SurveyCsvReader& reader = follow ? *followed : source->reader();
     for (const auto& w : reader.warnings()) ctx.warn(w);
     const Survey& survey = reader.header();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
-    CsvStations stations(source, bar);
+    std::unique_ptr<StationSource> stations;
+    if (follow) stations = std::make_unique<FollowedStations>(reader);
+    else stations = std::make_unique<CsvStations>(*source, bar);
     RunSettings rs;
     rs.cli = cli_params;
     rs.method = method;
@@ -90,7 +137,8 @@ int execute(const RunOptions& o, Context& ctx) {
     rs.propagation.per_term = o.per_term;
     rs.ellipsoid = !o.per_term; // the long format has no axis columns
     rs.propagation.time = o.well.time_base();
-    WellRun run(WellTools(model), stations, rs, [&ctx, &bar](const std::string& w) {
+    rs.follow = follow;
+    WellRun run(WellTools(model), *stations, rs, [&ctx, &bar](const std::string& w) {
         bar.finish(); // a warning starts its own line
         ctx.warn(w);
     });
@@ -104,9 +152,11 @@ int execute(const RunOptions& o, Context& ctx) {
                      (model.info.revision.empty() ? "" : ", revision " + model.info.revision) +
                      ", " + std::to_string(run.terms().size()) + " terms) from " + o.model);
     header.push_back("survey: " + survey.source + " (" +
-                     (reader.done() ? std::to_string(reader.stations_read()) + " stations"
-                                    : "more than " + std::to_string(reader.stations_read()) +
-                                          " stations, streamed") +
+                     (follow ? std::string("followed: one row per station as it arrives")
+                      : reader.done()
+                          ? std::to_string(reader.stations_read()) + " stations"
+                          : "more than " + std::to_string(reader.stations_read()) +
+                                " stations, streamed") +
                      ", depths read in " + io::depth_unit_name(reader.depth_unit()) + ")");
     if (filtered) {
         std::string codes;
@@ -144,6 +194,7 @@ int execute(const RunOptions& o, Context& ctx) {
     } else {
         header.push_back("sigma: " + sigma_label(o.sigma));
         header.push_back(io::station_units_line(ou.name, true));
+        for (const auto& line : live.header_lines(sigma_label(o.sigma))) header.push_back(line);
     }
 
     std::vector<std::string> columns;
@@ -153,16 +204,37 @@ int execute(const RunOptions& o, Context& ctx) {
         columns.push_back("flags");
         header.push_back("flags: validity rules a station breaks (inc-range, xy-gyrocompass, "
                          "gyro-continuous; docs/gyro-model.md §6), empty when valid");
+        if (live.active()) columns.push_back("status");
     }
     const ValidityCheck validity(model);
     double prev_inc = 0;
 
-    io::AtomicFile file(o.output, ctx.out);
+    // A followed run writes -o FILE in place, row by row (docs/cli.md "Following a survey"):
+    // the rows written before an error or an interrupt stay. Otherwise the file is atomic.
+    std::optional<io::AtomicFile> file;
+    std::unique_ptr<io::FdStreamBuf> direct_buf;
+    std::unique_ptr<std::ostream> direct;
+    if (follow && o.output != "-") {
+        const int fd = ::open(o.output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        if (fd < 0)
+            throw OutputError(o.output + ": cannot create the output file: " +
+                              std::strerror(errno));
+        direct_buf = std::make_unique<io::FdStreamBuf>(fd, true);
+        direct = std::make_unique<std::ostream>(direct_buf.get());
+    } else {
+        file.emplace(o.output, ctx.out);
+    }
+    std::ostream& os = direct ? *direct : file->stream();
     io::TableWriter::Options wo;
     wo.reject_non_finite = true;
-    io::TableWriter rw(file.stream(), format, header, columns, wo);
+    io::TableWriter rw(os, format, header, columns, wo);
+    if (input) input->before_wait = [&rw] { rw.flush_rows(); };
+    AlertExec alert_exec(o.live.alert_exec, ctx);
+    std::vector<LiveTolerance::Alert> alerts;
+    bool exceeded = false;
     const double lu = ou.metres;
     WellRun::Block b;
+    try {
     while (run.next(b)) {
         for (const StationRow& r : b.rows) {
             const std::uint8_t vf = validity.flags(r.index, prev_inc, r.inc);
@@ -195,13 +267,46 @@ int execute(const RunOptions& o, Context& ctx) {
             rw.begin_row();
             io::write_station_cells(rw, r, lu, true);
             rw.text(ValidityCheck::names(vf));
+            if (live.active()) {
+                alerts.clear();
+                const std::string status = live.status(r, survey.source, alerts);
+                exceeded = exceeded || !status.empty();
+                rw.text(status);
+            }
             rw.end_row();
+            if (alerts.empty()) continue;
+            if (follow) rw.flush_rows(); // the row before its alert
+            for (const auto& a : alerts) {
+                ctx.err << "eou: alert: " << a.message << std::endl;
+                alert_exec.run({"EOU_ALERT_MESSAGE=" + a.message,
+                                "EOU_ALERT_MD_M=" + io::number_text(r.md, 10),
+                                "EOU_ALERT_TOLERANCE=" + a.tolerance,
+                                "EOU_ALERT_LINE=" + std::to_string(r.line)});
+            }
         }
+    }
+    } catch (...) {
+        // Followed: the rows computed before the error are written out, not dropped with it.
+        if (follow) {
+            rw.flush_rows();
+            if (direct_buf) direct_buf->close();
+        }
+        throw;
     }
     bar.finish();
     rw.finish();
-    file.commit();
-    return kExitOk;
+    if (direct) {
+        direct->flush();
+        if (const int e = direct_buf->close())
+            throw OutputError(o.output + ": cannot write the output file: " + std::strerror(e));
+    } else {
+        file->commit();
+    }
+    if (input && input->timed_out())
+        ctx.err << "eou: no input for " << io::number_text(o.live.idle_timeout, 6)
+                << " s (--idle-timeout): the run ends here\n";
+    alert_exec.reap();
+    return exceeded ? kExitCheckFailed : kExitOk;
 }
 
 } // namespace
@@ -223,6 +328,7 @@ void add_run_command(CLI::App& app, Context& ctx) {
                     "Replace the gyro drift/random-walk terms by a random azimuth term of this 1-sigma "
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");
     o->well.add(*cmd);
+    o->live.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }
 

@@ -1,0 +1,108 @@
+// Following a survey as it is drilled (`eou run --follow`, docs/cli.md "Following a survey"):
+// the survey read as it arrives (a pipe, a terminal, or a growing file read like `tail -f`),
+// the live tolerance check with its status column and alerts, and --alert-exec commands started
+// without waiting for them. Process and descriptor work lives here, in the CLI; the library
+// only reads bytes through io::LineReader::ReadSome and computes rows (run.hpp follow).
+#pragma once
+
+#include "cli/app.hpp"
+
+#include "eou/station_row.hpp"
+#include "eou/tolerance.hpp"
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace eou::cli {
+
+struct FollowOptions {
+    bool follow = false;
+    double idle_timeout = 0; // s; 0: wait for input for ever
+    std::string on_error;    // "", "stop" or "skip"
+    std::vector<std::string> tolerances;
+    std::string tolerance_policy = "as-built", metric = "semi-major";
+    std::string alert_exec;
+    void add(CLI::App& cmd);
+};
+
+// The survey's bytes as they arrive. PATH "-": standard input (descriptor 0, or `stdin_stream`
+// when that is not std::cin, as in the unit tests); a pipe or terminal ends when it is closed.
+// A regular file is followed like `tail -f`: at its end the reader waits for appended bytes
+// (inotify, re-checked every 100 ms). With an idle timeout the input ends once no byte has
+// arrived for that long. `before_wait` is called each time the reader is about to wait for
+// input (the caller flushes its rows there, so every row is out before the next line is awaited).
+class FollowInput {
+public:
+    FollowInput(const std::string& path, std::istream& stdin_stream, double idle_timeout_s);
+    ~FollowInput();
+    FollowInput(const FollowInput&) = delete;
+    FollowInput& operator=(const FollowInput&) = delete;
+
+    std::size_t read_some(char* dst, std::size_t n);
+    std::function<void()> before_wait;
+    bool timed_out() const { return timed_out_; }
+    const std::string& name() const { return name_; }
+
+private:
+    // Waits up to `ms` milliseconds (-1: for ever) for input; false when the time ran out.
+    bool wait_readable(int ms);
+    int remaining_ms() const; // of the idle timeout, -1 without one
+
+    std::string name_;
+    std::istream* stream_ = nullptr;
+    int fd_ = -1;
+    bool own_fd_ = false;
+    bool tail_ = false; // a regular file: wait at its end
+    int inotify_ = -1;
+    double idle_s_ = 0;
+    bool timed_out_ = false;
+    std::chrono::steady_clock::time_point last_data_;
+};
+
+// Starts CMD with /bin/sh -c for each alert, without waiting: its stdin is /dev/null, its
+// stdout goes to our stderr (never into the row stream), and the alert is in the environment
+// (EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_TOLERANCE, EOU_ALERT_LINE). Finished commands
+// are reaped at the next alert and by reap(); a failed start is a warning.
+class AlertExec {
+public:
+    AlertExec(std::string command, const Context& ctx) : command_(std::move(command)), ctx_(ctx) {}
+    ~AlertExec();
+    bool active() const { return !command_.empty(); }
+    void run(const std::vector<std::string>& environment);
+    void reap();
+
+private:
+    std::string command_;
+    const Context& ctx_;
+    std::vector<pid_t> running_;
+};
+
+// --tolerance on a run: each station judged against each limit (tolerance.hpp, the policy of
+// `eou batch`/`eou compare`), a status cell per station ("exceeded h=5cm" for every limit
+// exceeded there, empty otherwise) and one alert per limit at the first station exceeding it.
+class LiveTolerance {
+public:
+    LiveTolerance(const FollowOptions& o);
+    bool active() const { return !tolerances_.empty(); }
+    std::vector<std::string> header_lines(const std::string& sigma_text) const;
+
+    struct Alert {
+        std::string message; // "MD 812.5 m (survey.csv:40): h=5cm exceeded: ..."
+        std::string tolerance;
+    };
+    // Status cell of row r (its k_sigma at the run's K); the first exceedances go to `alerts`.
+    std::string status(const StationRow& r, const std::string& source, std::vector<Alert>& alerts);
+
+private:
+    std::vector<Tolerance> tolerances_;
+    ToleranceRule rule_;
+    std::vector<char> alerted_;
+};
+
+} // namespace eou::cli

@@ -1,0 +1,295 @@
+// eou run --follow (docs/cli.md "Following a survey"): stations fed through a pipe one line at a
+// time, each row awaited before the next line is written (the wait has a generous timeout that
+// only guards against a hang; nothing here measures time); the followed rows byte-identical to a
+// batch run of the finished file; --on-error stop|skip; a growing file with --idle-timeout;
+// --tolerance alerts and --alert-exec.
+#include "test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace {
+
+using eou::test::read_file;
+using eou::test::run_cli;
+using eou::test::source_path;
+
+constexpr int kHangGuardMs = 60000; // only against a hang
+
+// The eou binary with its stdin, stdout and stderr on pipes.
+class Eou {
+public:
+    explicit Eou(const std::vector<std::string>& args) {
+        int in[2], out[2], err[2];
+        if (::pipe(in) || ::pipe(out) || ::pipe(err)) throw std::runtime_error("pipe");
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_adddup2(&fa, in[0], 0);
+        posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+        posix_spawn_file_actions_adddup2(&fa, err[1], 2);
+        for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]})
+            posix_spawn_file_actions_addclose(&fa, fd);
+        posix_spawn_file_actions_addchdir_np(&fa, EOU_SOURCE_DIR);
+        std::vector<std::string> argv_s{EOU_BINARY};
+        argv_s.insert(argv_s.end(), args.begin(), args.end());
+        std::vector<char*> argv;
+        for (auto& a : argv_s) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        if (::posix_spawn(&pid_, EOU_BINARY, &fa, nullptr, argv.data(), environ) != 0)
+            throw std::runtime_error("spawn");
+        posix_spawn_file_actions_destroy(&fa);
+        ::close(in[0]);
+        ::close(out[1]);
+        ::close(err[1]);
+        in_ = in[1];
+        out_ = out[0];
+        err_ = err[0];
+    }
+    ~Eou() {
+        close_stdin();
+        if (pid_ > 0) {
+            ::kill(pid_, SIGKILL);
+            ::waitpid(pid_, nullptr, 0);
+        }
+        ::close(out_);
+        ::close(err_);
+    }
+    void write(const std::string& s) {
+        ASSERT_EQ(::write(in_, s.data(), s.size()), static_cast<ssize_t>(s.size()));
+    }
+    void close_stdin() {
+        if (in_ >= 0) ::close(in_);
+        in_ = -1;
+    }
+    // Reads stdout until `done(out)` holds; false after the hang guard or at the end of stdout.
+    template <class Pred> bool wait_out(Pred done) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
+        while (!done(out)) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                  until - std::chrono::steady_clock::now()).count();
+            if (left <= 0) return false;
+            pollfd p{out_, POLLIN, 0};
+            if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+            char buf[65536];
+            const ssize_t got = ::read(out_, buf, sizeof buf);
+            if (got <= 0) return done(out);
+            out.append(buf, static_cast<std::size_t>(got));
+        }
+        return true;
+    }
+    // Reads stdout and stderr to their ends and returns the exit code.
+    int finish() {
+        wait_out([](const std::string&) { return false; });
+        char buf[65536];
+        ssize_t got;
+        while ((got = ::read(err_, buf, sizeof buf)) > 0) err.append(buf, static_cast<std::size_t>(got));
+        int status = 0;
+        ::waitpid(pid_, &status, 0);
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    std::string out, err;
+
+private:
+    pid_t pid_ = -1;
+    int in_ = -1, out_ = -1, err_ = -1;
+};
+
+// The data rows of a CSV station table: the lines after the column line.
+std::vector<std::string> rows_of(const std::string& csv) {
+    std::vector<std::string> rows;
+    std::istringstream in(csv);
+    std::string line;
+    bool columns = false;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (!columns) {
+            columns = true;
+            continue;
+        }
+        rows.push_back(line);
+    }
+    return rows;
+}
+
+std::size_t complete_rows(const std::string& out) {
+    const std::size_t end = out.rfind('\n');
+    return end == std::string::npos ? 0 : rows_of(out.substr(0, end + 1)).size();
+}
+
+// The survey split into its leading lines (metadata, header) and its data lines.
+struct Lines {
+    std::string head;
+    std::vector<std::string> data;
+};
+Lines survey_lines(const std::string& path) {
+    Lines l;
+    std::istringstream in(read_file(source_path(path)));
+    std::string line;
+    bool header = false;
+    while (std::getline(in, line)) {
+        if (!header) {
+            l.head += line + '\n';
+            if (!line.empty() && line[0] != '#') header = true;
+            continue;
+        }
+        l.data.push_back(line + '\n');
+    }
+    return l;
+}
+
+TEST(FollowCli, EachRowIsOutBeforeTheNextLineIsWrittenAndRowsEqualBatch) {
+    for (const char* model : {"models/iscwsa-mwd-rev5.yaml", "models/owsg-gyro-ns-ct.yaml"}) {
+        SCOPED_TRACE(model);
+        const Lines s = survey_lines("surveys/iscwsa-1.csv");
+        ASSERT_GT(s.data.size(), 50u);
+        Eou e({"run", "--follow", "--model", model, "--survey", "-", "--tolerance", "h=1:300"});
+        e.write(s.head);
+        for (std::size_t k = 0; k < s.data.size(); ++k) {
+            e.write(s.data[k]);
+            ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
+                << "row " << k + 1 << " not written after its line; output so far:\n" << e.out;
+        }
+        e.close_stdin();
+        EXPECT_EQ(e.finish(), 1) << e.err; // the tolerance is exceeded: exit 1 as in batch
+        const auto batch = run_cli({"run", "--model", model, "--survey", "surveys/iscwsa-1.csv",
+                                    "--tolerance", "h=1:300"});
+        EXPECT_EQ(batch.exit_code, 1) << batch.err;
+        const auto want = rows_of(batch.out);
+        ASSERT_EQ(want.size(), s.data.size());
+        EXPECT_EQ(rows_of(e.out), want);
+        // The same alert lines, once per tolerance, in both.
+        EXPECT_NE(e.err.find("eou: alert: <stdin>:"), std::string::npos) << e.err;
+        EXPECT_NE(batch.err.find("eou: alert: surveys/iscwsa-1.csv:"), std::string::npos);
+    }
+}
+
+TEST(FollowCli, PerTermRowsEqualBatch) {
+    const std::string text = read_file(source_path("surveys/iscwsa-1.csv"));
+    Eou e({"run", "--follow", "--per-term", "--model", "models/iscwsa-mwd-rev4.yaml",
+           "--survey", "-"});
+    e.write(text);
+    e.close_stdin();
+    ASSERT_EQ(e.finish(), 0) << e.err;
+    const auto batch = run_cli({"run", "--per-term", "--model", "models/iscwsa-mwd-rev4.yaml",
+                                "--survey", "surveys/iscwsa-1.csv"});
+    ASSERT_EQ(batch.exit_code, 0);
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+    EXPECT_GT(rows_of(e.out).size(), 100u);
+}
+
+TEST(FollowCli, BadLineStopsWithItsLocationAndKeepsTheRowsWritten) {
+    const Lines s = survey_lines("surveys/iscwsa-1.csv");
+    Eou e({"run", "--follow", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"});
+    e.write(s.head);
+    for (std::size_t k = 0; k < 5; ++k) e.write(s.data[k]);
+    ASSERT_TRUE(e.wait_out([](const std::string& o) { return complete_rows(o) == 5; })) << e.out;
+    e.write("1e9,abc,0,0\n"); // line 17 of the stream: 11 leading lines + 5 rows + this
+    for (std::size_t k = 5; k < 8; ++k) e.write(s.data[k]);
+    e.close_stdin();
+    EXPECT_EQ(e.finish(), 2);
+    EXPECT_NE(e.err.find("eou: error: <stdin>:17:5: column 'inc_deg': cannot parse \"abc\""),
+              std::string::npos)
+        << e.err;
+    EXPECT_EQ(rows_of(e.out).size(), 5u) << "the rows before the bad line stay";
+}
+
+TEST(FollowCli, SkipGoesOnAfterABadLine) {
+    const Lines s = survey_lines("surveys/iscwsa-1.csv");
+    std::string fed = s.head, good = s.head;
+    for (std::size_t k = 0; k < s.data.size(); ++k) {
+        if (k == 10) fed += "5,1,2,3\n"; // MD not increasing
+        fed += s.data[k];
+        good += s.data[k];
+    }
+    Eou e({"run", "--follow", "--on-error", "skip", "--model", "models/iscwsa-mwd-rev5.yaml",
+           "--survey", "-"});
+    e.write(fed);
+    e.close_stdin();
+    ASSERT_EQ(e.finish(), 0) << e.err;
+    EXPECT_NE(e.err.find("eou: warning: <stdin>:22:1: MD = 5 is not greater"), std::string::npos)
+        << e.err;
+    EXPECT_NE(e.err.find("(row skipped: --on-error skip)"), std::string::npos);
+    const auto batch = run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"},
+                               good);
+    ASSERT_EQ(batch.exit_code, 0);
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+    // The batch run with --on-error skip gives the same rows and warning.
+    const auto skipped = run_cli({"run", "--on-error", "skip", "--model",
+                                  "models/iscwsa-mwd-rev5.yaml", "--survey", "-"},
+                                 fed);
+    EXPECT_EQ(skipped.exit_code, 0);
+    EXPECT_EQ(rows_of(skipped.out), rows_of(batch.out));
+    EXPECT_NE(skipped.err.find("<stdin>:22:1: MD = 5"), std::string::npos) << skipped.err;
+}
+
+TEST(FollowCli, GrowingFileIsFollowedUntilTheIdleTimeout) {
+    const Lines s = survey_lines("surveys/iscwsa-1.csv");
+    const std::string path = eou::test::temp_dir() + "/growing.csv";
+    {
+        std::ofstream f(path);
+        f << s.head << s.data[0] << s.data[1];
+    }
+    Eou e({"run", "--follow", "--idle-timeout", "1", "--model", "models/iscwsa-mwd-rev5.yaml",
+           "--survey", path});
+    ASSERT_TRUE(e.wait_out([](const std::string& o) { return complete_rows(o) == 2; })) << e.out;
+    for (std::size_t k = 2; k < 6; ++k) {
+        {
+            std::ofstream f(path, std::ios::app);
+            f << s.data[k];
+        }
+        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
+            << "appended line " << k << " not followed:\n" << e.out;
+    }
+    EXPECT_EQ(e.finish(), 0) << e.err; // ends by itself once the file stops growing
+    EXPECT_NE(e.err.find("--idle-timeout"), std::string::npos) << e.err;
+    std::string part = s.head;
+    for (std::size_t k = 0; k < 6; ++k) part += s.data[k];
+    const auto batch =
+        run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"}, part);
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+}
+
+TEST(FollowCli, AlertExecRunsTheCommandWithTheAlert) {
+    const std::string dir = eou::test::temp_dir();
+    const std::string text = read_file(source_path("surveys/iscwsa-1.csv"));
+    Eou e({"run", "--follow", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-",
+           "--tolerance", "h=50cm", "--tolerance", "tvd=1:100000", "--alert-exec",
+           "echo \"$EOU_ALERT_TOLERANCE $EOU_ALERT_LINE\" >> '" + dir + "/alerts'"});
+    e.write(text);
+    e.close_stdin();
+    EXPECT_EQ(e.finish(), 1) << e.err;
+    std::string alerts;
+    for (int i = 0; i < kHangGuardMs / 10; ++i) {
+        std::ifstream f(dir + "/alerts");
+        std::stringstream ss;
+        ss << f.rdbuf();
+        alerts = ss.str();
+        if (std::count(alerts.begin(), alerts.end(), '\n') == 2) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_NE(alerts.find("h=50cm "), std::string::npos) << alerts;
+    EXPECT_NE(alerts.find("tvd=1:100000 "), std::string::npos) << alerts;
+    const std::string last = rows_of(e.out).back();
+    EXPECT_NE(last.find(",exceeded h=50cm tvd=1:100000"), std::string::npos) << last;
+}
+
+} // namespace
