@@ -18,9 +18,7 @@
 #include "eou/validity.hpp"
 #include "eou/well.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <iostream>
 #include <cstdint>
 #include <memory>
@@ -29,7 +27,6 @@
 #include <string>
 #include <vector>
 
-#include <fcntl.h>
 #include <unistd.h>
 
 namespace eou::cli {
@@ -194,7 +191,7 @@ int execute(const RunOptions& o, Context& ctx) {
     } else {
         header.push_back("sigma: " + sigma_label(o.sigma));
         header.push_back(io::station_units_line(ou.name, true));
-        for (const auto& line : live.header_lines(sigma_label(o.sigma))) header.push_back(line);
+        for (const auto& line : live.header_lines(num_text(o.sigma))) header.push_back(line);
     }
 
     std::vector<std::string> columns;
@@ -211,20 +208,8 @@ int execute(const RunOptions& o, Context& ctx) {
 
     // A followed run writes -o FILE in place, row by row (docs/cli.md "Following a survey"):
     // the rows written before an error or an interrupt stay. Otherwise the file is atomic.
-    std::optional<io::AtomicFile> file;
-    std::unique_ptr<io::FdStreamBuf> direct_buf;
-    std::unique_ptr<std::ostream> direct;
-    if (follow && o.output != "-") {
-        const int fd = ::open(o.output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-        if (fd < 0)
-            throw OutputError(o.output + ": cannot create the output file: " +
-                              std::strerror(errno));
-        direct_buf = std::make_unique<io::FdStreamBuf>(fd, true);
-        direct = std::make_unique<std::ostream>(direct_buf.get());
-    } else {
-        file.emplace(o.output, ctx.out);
-    }
-    std::ostream& os = direct ? *direct : file->stream();
+    TableOutput file(o.output, ctx.out, follow);
+    std::ostream& os = file.stream();
     io::TableWriter::Options wo;
     wo.reject_non_finite = true;
     io::TableWriter rw(os, format, header, columns, wo);
@@ -289,19 +274,13 @@ int execute(const RunOptions& o, Context& ctx) {
         // Followed: the rows computed before the error are written out, not dropped with it.
         if (follow) {
             rw.flush_rows();
-            if (direct_buf) direct_buf->close();
+            file.keep_written();
         }
         throw;
     }
     bar.finish();
     rw.finish();
-    if (direct) {
-        direct->flush();
-        if (const int e = direct_buf->close())
-            throw OutputError(o.output + ": cannot write the output file: " + std::strerror(e));
-    } else {
-        file->commit();
-    }
+    file.commit();
     if (input && input->timed_out())
         ctx.err << "eou: no input for " << io::number_text(o.live.idle_timeout, 6)
                 << " s (--idle-timeout): the run ends here\n";

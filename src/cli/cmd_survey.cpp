@@ -1,6 +1,7 @@
 // eou survey -- raw tool readings (accelerometer, magnetometer, gyro axes) to survey stations
 // that `eou run` reads, with per-station Gtotal/Btotal/dip QC. docs/raw-survey.md.
 #include "cli/app.hpp"
+#include "cli/follow.hpp"
 
 #include "eou/error.hpp"
 #include "eou/geomag.hpp"
@@ -31,6 +32,8 @@ struct SurveyOptions {
     std::string date, magnetic_model;
     bool allow_extrapolation = false, reject = false, specific_force = false;
     double vertical_limit_deg = 0.05;
+    bool follow = false;     // one station per line as it arrives (docs/cli.md "eou survey --follow")
+    double idle_timeout = 0; // s, with follow
 };
 
 struct QcLimits {
@@ -109,7 +112,19 @@ int execute(const SurveyOptions& o, Context& ctx) {
             throw ModelError(o.qc_model + ": no accelerometer or magnetometer terms (ABXY-TI1S, ABZ, ASXY-TI1S, "
                              "ASZ, MBXY-TI1S, MBZ, MSXY-TI1S, MSZ) to derive QC limits from");
     }
-    const io::RawSurveyLog log = io::read_raw_survey_csv_file(o.input, ctx.in);
+    // Following: the header now, each reading as its line arrives; else the whole log.
+    std::unique_ptr<FollowInput> input;
+    std::unique_ptr<io::RawSurveyReader> followed;
+    io::RawSurveyLog log;
+    if (o.follow) {
+        input = std::make_unique<FollowInput>(o.input, ctx.in, o.idle_timeout);
+        FollowInput* in = input.get();
+        followed = std::make_unique<io::RawSurveyReader>(
+            [in](char* dst, std::size_t n) { return in->read_some(dst, n); }, in->name());
+        log = followed->header();
+    } else {
+        log = io::read_raw_survey_csv_file(o.input, ctx.in);
+    }
 
     // Reference: options > log metadata; magnetic values from the model when named.
     WellParameters p;
@@ -174,7 +189,9 @@ int execute(const SurveyOptions& o, Context& ctx) {
     io::Table t;
     t.title = "Survey from raw readings";
     t.comments.push_back(std::string("eou ") + EOU_VERSION + " survey from " + log.source + " (" +
-                         std::to_string(log.readings.size()) + " stations), axes " + o.axes +
+                         (o.follow ? std::string("followed: one row per station as it arrives")
+                                   : std::to_string(log.readings.size()) + " stations") +
+                         "), axes " + o.axes +
                          (o.specific_force ? ", accelerometer specific force (negated)" : ""));
     t.comments.push_back(std::string("azimuth: ") +
                          (gyro ? "true north, gyrocompassing from the earth-rate components"
@@ -212,8 +229,9 @@ int execute(const SurveyOptions& o, Context& ctx) {
     t.columns.push_back("qc");
 
     const double vlim = o.vertical_limit_deg * units::kDeg;
-    std::size_t failed = 0;
-    for (const auto& r : log.readings) {
+    std::size_t failed = 0, total = 0;
+    // The station of one reading: its cells, false when it failed QC and --reject drops it.
+    auto station = [&](const io::RawReading& r, std::vector<io::Cell>& row) {
         Vec3 g = axes.apply(r.g);
         const Vec3 b = axes.apply(r.b), w = axes.apply(r.w);
         if (o.specific_force)
@@ -238,20 +256,61 @@ int execute(const SurveyOptions& o, Context& ctx) {
         if (lim.dip && std::abs(s.dip - *p.dip) > *lim.dip) flag("DIP");
         const bool fail = !flags.empty();
         failed += fail ? 1 : 0;
-        if (fail && o.reject) continue;
-        std::vector<io::Cell> row{r.md, s.inc / units::kDeg, azi / units::kDeg, s.gravity_toolface / units::kDeg,
-                                  s.magnetic_toolface / units::kDeg, s.gtotal};
+        ++total;
+        if (fail && o.reject) return false;
+        row = {r.md, s.inc / units::kDeg, azi / units::kDeg, s.gravity_toolface / units::kDeg,
+               s.magnetic_toolface / units::kDeg, s.gtotal};
         if (log.has_b) {
             row.emplace_back(s.btotal);
             row.emplace_back(s.dip / units::kDeg);
         }
         if (gyro && log.has_b) row.emplace_back(s.azi / units::kDeg);
         row.emplace_back(fail ? flags : std::string(s.vertical ? "ok;vertical" : "ok"));
-        t.rows.push_back(std::move(row));
+        return true;
+    };
+    t.significant_digits = 15;
+    if (o.follow) {
+        // Rows as the readings arrive, flushed whenever the input is awaited; -o FILE in place.
+        if (o.reject)
+            t.comments.push_back("rejected: stations that fail QC are not written (counted on "
+                                 "stderr at the end)");
+        TableOutput file(o.output, ctx.out, true);
+        io::TableWriter::Options wo;
+        wo.title = format == io::Format::Csv ? std::string() : t.title;
+        wo.significant_digits = t.significant_digits;
+        io::TableWriter rw(file.stream(), format, t.comments, t.columns, wo);
+        input->before_wait = [&rw] { rw.flush_rows(); };
+        std::size_t written = 0;
+        try {
+            io::RawReading r;
+            std::vector<io::Cell> row;
+            while (followed->next(r))
+                if (station(r, row)) {
+                    rw.row(row);
+                    ++written;
+                }
+        } catch (...) {
+            rw.flush_rows();
+            file.keep_written();
+            throw;
+        }
+        rw.finish();
+        file.commit();
+        if (input->timed_out())
+            ctx.err << "eou: no input for " << num(o.idle_timeout, 6)
+                    << " s (--idle-timeout): the run ends here\n";
+        if (failed > 0)
+            ctx.warn(std::to_string(failed) + " of " + std::to_string(total) + " stations failed QC" +
+                     (o.reject ? " and were removed (--reject)" : " (flagged in the qc column)"));
+        if (o.reject && written == 0) throw Error("every station failed QC; nothing left to write");
+        return failed > 0 ? kExitCheckFailed : kExitOk;
+    }
+    for (const auto& r : log.readings) {
+        std::vector<io::Cell> row;
+        if (station(r, row)) t.rows.push_back(std::move(row));
     }
     if (o.reject) t.comments.push_back("rejected: " + std::to_string(failed) + " of " +
                                        std::to_string(log.readings.size()) + " stations failed QC and are not written");
-    t.significant_digits = 15;
     io::AtomicFile file(o.output, ctx.out);
     io::write_table(file.stream(), t, format);
     file.commit();
@@ -298,6 +357,13 @@ void add_survey_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--date", o->date, "Survey date YYYY-MM-DD")->group(ref);
     cmd->add_flag("--allow-extrapolation", o->allow_extrapolation, "Allow a date outside the magnetic model's validity")
         ->group(ref);
+    cmd->add_flag("--follow", o->follow,
+                  "Read the log as it arrives and write each station as soon as its line is "
+                  "complete (a pipe until it closes; a file like tail -f), e.g. "
+                  "eou survey --follow - | eou run --follow --survey - ...");
+    cmd->add_option("--idle-timeout", o->idle_timeout,
+                    "With --follow: end when no input has arrived for SECONDS (0: never)")
+        ->capture_default_str();
     add_format_output_options(*cmd, o->format, o->output);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

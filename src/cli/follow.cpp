@@ -156,6 +156,45 @@ std::size_t FollowInput::read_some(char* dst, std::size_t n) {
     }
 }
 
+// ---- TableOutput ---------------------------------------------------------------------------
+
+TableOutput::TableOutput(const std::string& path, std::ostream& stdout_stream, bool follow)
+    : path_(path) {
+    if (follow && path != "-") {
+        struct stat st {};
+        const bool regular = ::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode);
+        if (regular) {
+            const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+            if (fd < 0)
+                throw OutputError(path + ": cannot create the output file: " +
+                                  std::strerror(errno));
+            direct_buf_ = std::make_unique<io::FdStreamBuf>(fd, true);
+            direct_ = std::make_unique<std::ostream>(direct_buf_.get());
+            out_ = direct_.get();
+            return;
+        }
+    }
+    atomic_ = std::make_unique<io::AtomicFile>(path, stdout_stream); // devices: in place
+    out_ = &atomic_->stream();
+}
+
+TableOutput::~TableOutput() = default;
+
+void TableOutput::commit() {
+    if (atomic_) return atomic_->commit();
+    direct_->flush();
+    if (const int e = direct_buf_->close())
+        throw OutputError(path_ + ": cannot write the output file: " + std::strerror(e));
+}
+
+void TableOutput::keep_written() noexcept {
+    try {
+        out_->flush();
+        if (direct_buf_) direct_buf_->close();
+    } catch (...) {
+    }
+}
+
 // ---- AlertExec -----------------------------------------------------------------------------
 
 AlertExec::~AlertExec() { reap(); }
@@ -206,10 +245,11 @@ LiveTolerance::LiveTolerance(const FollowOptions& o) {
     alerted_.assign(tolerances_.size(), 0);
 }
 
-std::vector<std::string> LiveTolerance::header_lines(const std::string& sigma_text) const {
+std::vector<std::string> LiveTolerance::header_lines(const std::string& k_text) const {
+    if (!active()) return {};
     std::string ts = "tolerances:";
     for (const auto& t : tolerances_) ts += " " + t.text;
-    return {ts + " (judged at " + sigma_text + ")",
+    return {ts + " (judged at K = " + k_text + " sigma)",
             "tolerance policy: " + policy_description(rule_),
             "status: the tolerances exceeded at the station ('exceeded AXIS=LIMIT ...'), empty "
             "when every one is met"};

@@ -7,6 +7,7 @@
 
 #include "cli/app.hpp"
 
+#include "eou/io/atomic_file.hpp"
 #include "eou/station_row.hpp"
 #include "eou/tolerance.hpp"
 
@@ -65,6 +66,28 @@ private:
     std::chrono::steady_clock::time_point last_data_;
 };
 
+// Where a command writes its table. Not following: io::AtomicFile (a file appears only when
+// complete). Following: stdout or a device as usual, but -o FILE is written in place, so the
+// rows written before an error or an interrupt stay (docs/cli.md "Following a survey").
+class TableOutput {
+public:
+    TableOutput(const std::string& path, std::ostream& stdout_stream, bool follow);
+    ~TableOutput();
+    std::ostream& stream() { return *out_; }
+    // Flushes, checks every write (OutputError naming the file and the reason) and, for an
+    // AtomicFile, renames it into place.
+    void commit();
+    // After an error while following: what was written reaches the file (no exception).
+    void keep_written() noexcept;
+
+private:
+    std::string path_;
+    std::unique_ptr<io::AtomicFile> atomic_;
+    std::unique_ptr<io::FdStreamBuf> direct_buf_;
+    std::unique_ptr<std::ostream> direct_;
+    std::ostream* out_ = nullptr;
+};
+
 // Starts CMD with /bin/sh -c for each alert, without waiting: its stdin is /dev/null, its
 // stdout goes to our stderr (never into the row stream), and the alert is in the environment
 // (EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_TOLERANCE, EOU_ALERT_LINE). Finished commands
@@ -90,7 +113,7 @@ class LiveTolerance {
 public:
     LiveTolerance(const FollowOptions& o);
     bool active() const { return !tolerances_.empty(); }
-    std::vector<std::string> header_lines(const std::string& sigma_text) const;
+    std::vector<std::string> header_lines(const std::string& k_text) const; // K as text
 
     struct Alert {
         std::string message; // "MD 812.5 m (survey.csv:40): h=5cm exceeded: ..."

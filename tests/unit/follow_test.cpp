@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -37,7 +38,8 @@ constexpr int kHangGuardMs = 60000; // only against a hang
 // The eou binary with its stdin, stdout and stderr on pipes.
 class Eou {
 public:
-    explicit Eou(const std::vector<std::string>& args) {
+    // The eou binary with `args`, or with shell = true, /bin/sh -c args[0] (a pipeline).
+    explicit Eou(const std::vector<std::string>& args, bool shell = false) {
         int in[2], out[2], err[2];
         if (::pipe(in) || ::pipe(out) || ::pipe(err)) throw std::runtime_error("pipe");
         posix_spawn_file_actions_t fa;
@@ -48,12 +50,14 @@ public:
         for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]})
             posix_spawn_file_actions_addclose(&fa, fd);
         posix_spawn_file_actions_addchdir_np(&fa, EOU_SOURCE_DIR);
-        std::vector<std::string> argv_s{EOU_BINARY};
+        const std::string program = shell ? "/bin/sh" : EOU_BINARY;
+        std::vector<std::string> argv_s{program};
+        if (shell) argv_s.push_back("-c");
         argv_s.insert(argv_s.end(), args.begin(), args.end());
         std::vector<char*> argv;
         for (auto& a : argv_s) argv.push_back(a.data());
         argv.push_back(nullptr);
-        if (::posix_spawn(&pid_, EOU_BINARY, &fa, nullptr, argv.data(), environ) != 0)
+        if (::posix_spawn(&pid_, program.c_str(), &fa, nullptr, argv.data(), environ) != 0)
             throw std::runtime_error("spawn");
         posix_spawn_file_actions_destroy(&fa);
         ::close(in[0]);
@@ -290,6 +294,80 @@ TEST(FollowCli, AlertExecRunsTheCommandWithTheAlert) {
     EXPECT_NE(alerts.find("tvd=1:100000 "), std::string::npos) << alerts;
     const std::string last = rows_of(e.out).back();
     EXPECT_NE(last.find(",exceeded h=50cm tvd=1:100000"), std::string::npos) << last;
+}
+
+// A raw log (docs/raw-survey.md §1) of a building hole: accelerometer in g, magnetometer in nT.
+std::string raw_log(int stations) {
+    std::ostringstream s;
+    s.precision(12);
+    s << "# latitude_deg: 60\nmd,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT\n";
+    for (int k = 0; k < stations; ++k) {
+        const double inc = 0.02 * k; // rad
+        s << 30 * k << ',' << std::sin(inc) << ',' << 0.1 * std::sin(inc) << ',' << std::cos(inc)
+          << ",20000,5000,45000\n";
+    }
+    return s.str();
+}
+
+std::vector<std::string> data_lines(const std::string& text, std::string& head) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    std::string line;
+    bool header = false;
+    while (std::getline(in, line)) {
+        if (!header) {
+            head += line + '\n';
+            if (!line.empty() && line[0] != '#') header = true;
+        } else {
+            lines.push_back(line + '\n');
+        }
+    }
+    return lines;
+}
+
+TEST(FollowCli, SurveyFollowWritesEachStationBeforeTheNextReading) {
+    const std::string log = raw_log(40);
+    std::string head;
+    const auto lines = data_lines(log, head);
+    Eou e({"survey", "--follow", "-", "--declination", "4"});
+    e.write(head);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+        e.write(lines[k]);
+        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
+            << "station " << k + 1 << " not written after its reading:\n" << e.out;
+    }
+    e.close_stdin();
+    EXPECT_EQ(e.finish(), 0) << e.err;
+    const auto batch = run_cli({"survey", "-", "--declination", "4"}, log);
+    ASSERT_EQ(batch.exit_code, 0) << batch.err;
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+}
+
+TEST(FollowCli, SurveyFollowPipedIntoRunFollowGivesEachRowInTurn) {
+    const std::string log = raw_log(40);
+    std::string head;
+    const auto lines = data_lines(log, head);
+    const std::string params = " --latitude 60 --gravity 9.80665 --btotal 50000 --dip 72 --declination 4";
+    const std::string eou = std::string("'") + EOU_BINARY + "'";
+    Eou e({eou + " survey --follow - --declination 4 | " + eou +
+           " run --follow --model models/iscwsa-mwd-rev5.yaml --survey -" + params},
+          true);
+    e.write(head);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+        e.write(lines[k]);
+        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
+            << "row " << k + 1 << " not through the pipeline:\n" << e.out;
+    }
+    e.close_stdin();
+    EXPECT_EQ(e.finish(), 0) << e.err;
+    const auto stations = run_cli({"survey", "-", "--declination", "4"}, log);
+    ASSERT_EQ(stations.exit_code, 0);
+    const auto batch = run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-",
+                                "--latitude", "60", "--gravity", "9.80665", "--btotal", "50000",
+                                "--dip", "72", "--declination", "4"},
+                               stations.out);
+    ASSERT_EQ(batch.exit_code, 0) << batch.err;
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
 }
 
 } // namespace

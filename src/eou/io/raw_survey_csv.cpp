@@ -1,6 +1,7 @@
 #include "eou/io/raw_survey_csv.hpp"
 
 #include "eou/error.hpp"
+#include "eou/io/csv_tokenizer.hpp"
 #include "eou/io/text.hpp"
 #include "eou/units.hpp"
 
@@ -56,115 +57,146 @@ std::vector<std::pair<std::string_view, int>> split(const std::string& line) {
 
 } // namespace
 
-RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
-    RawSurveyLog log;
-    log.source = name;
+struct RawSurveyReader::Impl {
+    std::istream* in = nullptr;
+    LineReader lines;
+    bool stop_at_first_error = false;
+    RawSurveyLog log; // header only: readings stay empty
     std::vector<InputError> errors;
-    auto error = [&](int line, int col, const std::string& what) {
-        errors.emplace_back(SourceLocation{name, line, col, ""}, what);
-        if (errors.size() >= 20) throw InputErrors(std::move(errors));
-    };
     std::string line;
     int lineno = 0;
-    bool header = false;
     int idx_md = -1, idx_time = -1;
     double md_factor = 1.0;
     Triad tg, tb, tw;
-    tg.letter = "g";
-    tb.letter = "b";
-    tw.letter = "w";
     std::size_t ncols = 0;
     double last_md = 0;
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        const std::string t = trim(line);
-        if (t.empty()) continue;
-        if (t[0] == '#') {
-            if (header) continue;
-            const std::string body = trim(std::string_view(t).substr(1));
-            const auto colon = body.find(':');
-            if (colon != std::string::npos)
-                log.metadata.emplace_back(trim(std::string_view(body).substr(0, colon)),
-                                          trim(std::string_view(body).substr(colon + 1)));
-            continue;
-        }
-        const auto fields = split(line);
-        if (!header) {
-            header = true;
-            ncols = fields.size();
-            for (std::size_t i = 0; i < fields.size(); ++i) {
-                const std::string raw(fields[i].first);
-                const std::string n = lower(raw);
-                const int col = fields[i].second;
-                if (n == "md" || n == "md_m" || n == "md_ft") {
-                    if (idx_md >= 0) error(lineno, col, "a second MD column '" + raw + "'");
-                    idx_md = static_cast<int>(i);
-                    md_factor = n == "md_ft" ? kFoot : 1.0;
-                    continue;
-                }
-                if (n == "time_s") {
-                    idx_time = static_cast<int>(i);
-                    continue;
-                }
-                Triad* tr = nullptr;
-                const Unit* units_of = nullptr;
-                std::size_t nunits = 0;
-                if (n.size() >= 2 && n[0] == 'g') tr = &tg, units_of = kGUnits, nunits = 3;
-                else if (n.size() >= 2 && n[0] == 'b') tr = &tb, units_of = kBUnits, nunits = 2;
-                else if (n.size() >= 2 && n[0] == 'w') tr = &tw, units_of = kWUnits, nunits = 2;
-                const int axis = n.size() >= 2 ? n[1] - 'x' : -1;
-                if (!tr || axis < 0 || axis > 2 || (n.size() > 2 && n[2] != '_')) {
-                    error(lineno, col, "column '" + raw + "' is not a raw-survey column; expected md, time_s, "
-                                       "gx/gy/gz_{mps2,g,mg}, bx/by/bz_{nT,uT}, wx/wy/wz_{dps,degph}");
-                    continue;
-                }
-                const std::string suffix = n.size() > 3 ? n.substr(3) : "";
-                double factor = 0;
-                for (std::size_t u = 0; u < nunits; ++u)
-                    if (suffix == units_of[u].suffix) factor = units_of[u].factor;
-                if (factor == 0) {
-                    error(lineno, col, "column '" + raw + "': " +
-                                           (suffix.empty() ? "no unit suffix" : "unknown unit suffix '" + suffix + "'") +
-                                           "; expected one of " + suffix_list(tr->letter, units_of, nunits) +
-                                           " (likewise for y, z)");
-                    continue;
-                }
-                if (tr->idx[static_cast<std::size_t>(axis)] >= 0) {
-                    error(lineno, col, "a second column for " + n.substr(0, 2) + " ('" + raw + "')");
-                    continue;
-                }
-                if (!tr->unit.empty() && tr->unit != suffix) {
-                    error(lineno, col, "column '" + raw + "' is in " + suffix + " but the other " + tr->letter +
-                                           " axes are in " + tr->unit + "; expected one unit per sensor");
-                    continue;
-                }
-                tr->unit = suffix;
-                tr->factor = factor;
-                tr->idx[static_cast<std::size_t>(axis)] = static_cast<int>(i);
+    bool have_last = false, done = false;
+    std::size_t count = 0;
+
+    Impl(std::istream& is, const std::string& name) : in(&is), lines(is, name) { start(name); }
+    Impl(LineReader::ReadSome rs, const std::string& name, bool stop)
+        : lines(std::move(rs), name), stop_at_first_error(stop) {
+        start(name);
+    }
+
+    void error(int ln, int col, const std::string& what) {
+        errors.emplace_back(SourceLocation{log.source, ln, col, ""}, what);
+        if (errors.size() >= 20 || stop_at_first_error) throw InputErrors(std::move(errors));
+    }
+
+    bool next_line() {
+        std::string_view v;
+        if (!lines.next(v)) return false;
+        lineno = location_line(lines.line_number());
+        line.assign(v);
+        return true;
+    }
+
+    bool read_failed() const { return (in && in->bad()) || lines.bad(); }
+
+    void start(const std::string& name) {
+        log.source = name;
+        tg.letter = "g";
+        tb.letter = "b";
+        tw.letter = "w";
+        while (next_line()) {
+            const std::string t = trim(line);
+            if (t.empty()) continue;
+            if (t[0] == '#') {
+                const std::string b = trim(std::string_view(t).substr(1));
+                const auto colon = b.find(':');
+                if (colon != std::string::npos)
+                    log.metadata.emplace_back(trim(std::string_view(b).substr(0, colon)),
+                                              trim(std::string_view(b).substr(colon + 1)));
+                continue;
             }
-            if (idx_md < 0) error(lineno, 1, "header has no MD column; expected md, md_m or md_ft");
-            auto check_triad = [&](Triad& tr, bool required) {
-                const bool any = tr.idx[0] >= 0 || tr.idx[1] >= 0 || tr.idx[2] >= 0;
-                if (!any && !required) return false;
-                for (int a = 0; a < 3; ++a)
-                    if (tr.idx[static_cast<std::size_t>(a)] < 0)
-                        error(lineno, 1, std::string("header has no ") + tr.letter + static_cast<char>('x' + a) +
-                                             " column; " + (required ? "the accelerometer" : "a sensor") +
-                                             " triad needs all three axes x, y, z");
-                return true;
-            };
-            check_triad(tg, true);
-            log.has_b = check_triad(tb, false);
-            log.has_w = check_triad(tw, false);
-            log.has_time = idx_time >= 0;
-            if (!errors.empty()) throw InputErrors(std::move(errors));
-            continue;
+            header(split(line));
+            return;
         }
+        if (read_failed()) error(lineno, 0, "read error");
+        if (errors.empty())
+            error(lineno > 0 ? lineno : 1, 1,
+                  "no header row; expected e.g. md,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT");
+        throw InputErrors(std::move(errors));
+    }
+
+    void header(const std::vector<std::pair<std::string_view, int>>& fields) {
+        ncols = fields.size();
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+            const std::string raw(fields[i].first);
+            const std::string n = lower(raw);
+            const int col = fields[i].second;
+            if (n == "md" || n == "md_m" || n == "md_ft") {
+                if (idx_md >= 0) error(lineno, col, "a second MD column '" + raw + "'");
+                idx_md = static_cast<int>(i);
+                md_factor = n == "md_ft" ? kFoot : 1.0;
+                continue;
+            }
+            if (n == "time_s") {
+                idx_time = static_cast<int>(i);
+                continue;
+            }
+            Triad* tr = nullptr;
+            const Unit* units_of = nullptr;
+            std::size_t nunits = 0;
+            if (n.size() >= 2 && n[0] == 'g') tr = &tg, units_of = kGUnits, nunits = 3;
+            else if (n.size() >= 2 && n[0] == 'b') tr = &tb, units_of = kBUnits, nunits = 2;
+            else if (n.size() >= 2 && n[0] == 'w') tr = &tw, units_of = kWUnits, nunits = 2;
+            const int axis = n.size() >= 2 ? n[1] - 'x' : -1;
+            if (!tr || axis < 0 || axis > 2 || (n.size() > 2 && n[2] != '_')) {
+                error(lineno, col, "column '" + raw + "' is not a raw-survey column; expected md, time_s, "
+                                   "gx/gy/gz_{mps2,g,mg}, bx/by/bz_{nT,uT}, wx/wy/wz_{dps,degph}");
+                continue;
+            }
+            const std::string suffix = n.size() > 3 ? n.substr(3) : "";
+            double factor = 0;
+            for (std::size_t u = 0; u < nunits; ++u)
+                if (suffix == units_of[u].suffix) factor = units_of[u].factor;
+            if (factor == 0) {
+                error(lineno, col, "column '" + raw + "': " +
+                                       (suffix.empty() ? "no unit suffix" : "unknown unit suffix '" + suffix + "'") +
+                                       "; expected one of " + suffix_list(tr->letter, units_of, nunits) +
+                                       " (likewise for y, z)");
+                continue;
+            }
+            if (tr->idx[static_cast<std::size_t>(axis)] >= 0) {
+                error(lineno, col, "a second column for " + n.substr(0, 2) + " ('" + raw + "')");
+                continue;
+            }
+            if (!tr->unit.empty() && tr->unit != suffix) {
+                error(lineno, col, "column '" + raw + "' is in " + suffix + " but the other " + tr->letter +
+                                       " axes are in " + tr->unit + "; expected one unit per sensor");
+                continue;
+            }
+            tr->unit = suffix;
+            tr->factor = factor;
+            tr->idx[static_cast<std::size_t>(axis)] = static_cast<int>(i);
+        }
+        if (idx_md < 0) error(lineno, 1, "header has no MD column; expected md, md_m or md_ft");
+        auto check_triad = [&](Triad& tr, bool required) {
+            const bool any = tr.idx[0] >= 0 || tr.idx[1] >= 0 || tr.idx[2] >= 0;
+            if (!any && !required) return false;
+            for (int a = 0; a < 3; ++a)
+                if (tr.idx[static_cast<std::size_t>(a)] < 0)
+                    error(lineno, 1, std::string("header has no ") + tr.letter + static_cast<char>('x' + a) +
+                                         " column; " + (required ? "the accelerometer" : "a sensor") +
+                                         " triad needs all three axes x, y, z");
+            return true;
+        };
+        check_triad(tg, true);
+        log.has_b = check_triad(tb, false);
+        log.has_w = check_triad(tw, false);
+        log.has_time = idx_time >= 0;
+        if (!errors.empty()) throw InputErrors(std::move(errors));
+    }
+
+    // One data row (in `line`); false when it has an error (recorded).
+    bool row(RawReading& r) {
+        const auto fields = split(line);
         if (fields.size() != ncols) {
             error(lineno, 1, "row has " + std::to_string(fields.size()) + " fields; the header has " +
                                  std::to_string(ncols));
-            continue;
+            return false;
         }
         bool ok = true;
         auto get = [&](int idx, double& v) {
@@ -180,7 +212,7 @@ RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
                 v = *x;
             }
         };
-        RawReading r;
+        r = RawReading{};
         r.line = lineno;
         get(idx_md, r.md);
         r.md *= md_factor;
@@ -197,29 +229,58 @@ RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
             }
         }
         if (idx_time >= 0) get(idx_time, r.time_s);
-        if (!ok) continue;
+        if (!ok) return false;
         const int gcol = fields[static_cast<std::size_t>(tg.idx[0])].second;
         if (r.g[0] == 0 && r.g[1] == 0 && r.g[2] == 0) {
             error(lineno, gcol, "|g| = 0: the accelerometer reads no gravity; expected about 9.81 m/s2");
-            continue;
+            return false;
         }
         if (log.has_b && r.b[0] == 0 && r.b[1] == 0 && r.b[2] == 0) {
             error(lineno, fields[static_cast<std::size_t>(tb.idx[0])].second,
                   "|b| = 0: the magnetometer reads no field; expected tens of thousands of nT");
-            continue;
+            return false;
         }
-        if (!log.readings.empty() && !(r.md > last_md)) {
+        if (have_last && !(r.md > last_md)) {
             error(lineno, fields[static_cast<std::size_t>(idx_md)].second,
                   "MD is not greater than the previous station's; MD must be strictly increasing");
-            continue;
+            return false;
         }
+        have_last = true;
         last_md = r.md;
-        log.readings.push_back(r);
+        return true;
     }
-    if (in.bad()) error(lineno, 0, "read error");
-    if (!header && errors.empty()) error(lineno > 0 ? lineno : 1, 1, "no header row; expected e.g. md,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT");
-    if (!errors.empty()) throw InputErrors(std::move(errors));
-    if (log.readings.empty()) throw InputError({name, lineno, 0, ""}, "the log has no stations");
+
+    bool next(RawReading& r) {
+        while (!done && next_line()) {
+            const std::string t = trim(line);
+            if (t.empty() || t[0] == '#') continue; // comments below the header are ignored
+            if (row(r) && errors.empty()) {
+                ++count;
+                return true;
+            }
+            // After an error the rest is checked (up to 20 errors), nothing more is delivered.
+        }
+        done = true;
+        if (read_failed()) error(lineno, 0, "read error");
+        if (!errors.empty()) throw InputErrors(std::move(errors));
+        if (count == 0) throw InputError({log.source, lineno, 0, ""}, "the log has no stations");
+        return false;
+    }
+};
+
+RawSurveyReader::RawSurveyReader(std::istream& in, const std::string& name)
+    : impl_(std::make_unique<Impl>(in, name)) {}
+RawSurveyReader::RawSurveyReader(ReadSome read_some, const std::string& name)
+    : impl_(std::make_unique<Impl>(std::move(read_some), name, true)) {}
+RawSurveyReader::~RawSurveyReader() = default;
+const RawSurveyLog& RawSurveyReader::header() const { return impl_->log; }
+bool RawSurveyReader::next(RawReading& r) { return impl_->next(r); }
+
+RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
+    RawSurveyReader reader(in, name);
+    RawSurveyLog log = reader.header();
+    RawReading r;
+    while (reader.next(r)) log.readings.push_back(r);
     return log;
 }
 

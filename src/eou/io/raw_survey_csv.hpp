@@ -4,7 +4,10 @@
 
 #include "eou/raw_survey.hpp"
 
+#include <cstddef>
+#include <functional>
 #include <istream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +34,28 @@ struct RawSurveyLog {
 // unknown or unit-less column, a missing axis, a bad or non-finite number, |g| = 0, b = 0,
 // MD not increasing.
 RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name);
+
+// The same log read one station at a time. The constructor reads the metadata and the header
+// (throws InputErrors for a bad header); next() gives the next good reading, false at the end.
+// From a stream, errors are collected as read_raw_survey_csv does (thrown together at the end,
+// or at 20). From a byte source read as it comes (eou survey --follow; read_some(dst, n) stores
+// up to n bytes and returns how many, at least 1 unless the input has ended, 0 at the end),
+// each reading is given as soon as its line is complete and the first bad row throws.
+class RawSurveyReader {
+public:
+    using ReadSome = std::function<std::size_t(char* dst, std::size_t n)>;
+    RawSurveyReader(std::istream& in, const std::string& name);
+    RawSurveyReader(ReadSome read_some, const std::string& name);
+    ~RawSurveyReader();
+    RawSurveyReader(const RawSurveyReader&) = delete;
+    RawSurveyReader& operator=(const RawSurveyReader&) = delete;
+    const RawSurveyLog& header() const; // source, metadata, has_*; no readings
+    bool next(RawReading& r);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 RawSurveyLog read_raw_survey_csv_file(const std::string& path, std::istream& stdin_stream);
 
 } // namespace eou::io

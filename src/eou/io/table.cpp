@@ -253,6 +253,7 @@ TableWriter::TableWriter(std::ostream& out, Format format, const std::vector<std
         break;
     }
     }
+    complete_ = buf_.size();
 }
 
 void TableWriter::begin_row() {
@@ -331,6 +332,7 @@ void TableWriter::end_row() {
     if (format_ == Format::Json) buf_ += std::min(field_, columns_.size()) ? "\n    }" : "}";
     else buf_ += '\n';
     ++rows_;
+    complete_ = buf_.size();
     if (buf_.size() > kFlushBytes) flush();
 }
 
@@ -346,13 +348,18 @@ void TableWriter::finish() {
 }
 
 void TableWriter::flush_rows() {
-    flush();
+    // Whole rows only: a row still being written (an error between begin_row and end_row)
+    // never reaches the stream.
+    out_.write(buf_.data(), static_cast<std::streamsize>(complete_));
+    buf_.erase(0, complete_);
+    complete_ = 0;
     out_.flush();
 }
 
 void TableWriter::flush() {
     out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
     buf_.clear();
+    complete_ = 0;
 }
 
 void write_table(std::ostream& out, const Table& t, Format format) {

@@ -61,7 +61,8 @@ public:
     void row(const std::vector<Cell>& cells);
     // Closes the document and flushes; no row may follow.
     void finish();
-    // Writes the rows so far to the stream and flushes it (a followed run, row by row).
+    // Writes the header and the rows completed so far (not a row begun and not ended) to the
+    // stream and flushes it (a followed run, row by row).
     void flush_rows();
 
 private:
@@ -76,6 +77,7 @@ private:
     Options options_;
     std::string buf_, scratch_;
     std::size_t field_ = 0, rows_ = 0;
+    std::size_t complete_ = 0; // bytes of buf_ that are the header and whole rows
 };
 
 // Appends a double with `digits` significant digits (shortest form within that precision).
