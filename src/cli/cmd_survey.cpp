@@ -357,13 +357,14 @@ void add_survey_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--date", o->date, "Survey date YYYY-MM-DD")->group(ref);
     cmd->add_flag("--allow-extrapolation", o->allow_extrapolation, "Allow a date outside the magnetic model's validity")
         ->group(ref);
-    cmd->add_flag("--follow", o->follow,
+    CLI::Option* follow = cmd->add_flag("--follow", o->follow,
                   "Read the log as it arrives and write each station as soon as its line is "
                   "complete (a pipe until it closes; a file like tail -f), e.g. "
                   "eou survey --follow - | eou run --follow --survey - ...");
     cmd->add_option("--idle-timeout", o->idle_timeout,
                     "With --follow: end when no input has arrived for SECONDS (0: never)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(follow);
     add_format_output_options(*cmd, o->format, o->output);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

@@ -24,30 +24,34 @@ extern char** environ;
 namespace eou::cli {
 
 void FollowOptions::add(CLI::App& cmd) {
-    cmd.add_flag("--follow", follow,
+    CLI::Option* f = cmd.add_flag("--follow", follow,
                  "Read the survey as it arrives and write each station's row as soon as its line "
                  "is complete (a pipe or terminal until it closes; a file like tail -f)");
     cmd.add_option("--idle-timeout", idle_timeout,
                    "With --follow: end the run when no input has arrived for SECONDS (0: never)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(f);
     cmd.add_option("--on-error", on_error,
                    "Bad survey rows: stop (exit 2 at the first; rows already written stay) or "
                    "skip (warn and go on). Default: stop with --follow, else all errors at once")
         ->check(CLI::IsMember({"stop", "skip"}));
-    cmd.add_option("--tolerance,-t", tolerances,
+    CLI::Option* t = cmd.add_option("--tolerance,-t", tolerances,
                    "AXIS=LIMIT (h=5cm, h=1:75, n=2cm, tvd=10cm; repeatable): adds a status column "
                    "and an alert on stderr at the first station exceeding each limit");
     cmd.add_option("--tolerance-policy", tolerance_policy,
                    "as-built (|offset from vertical| + K sigma) or capability (K sigma only)")
         ->check(CLI::IsMember({"as-built", "capability"}))
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(t);
     cmd.add_option("--metric", metric,
                    "How h is judged: axis (N and E separately) or semi-major (horizontal ellipse)")
         ->check(CLI::IsMember({"axis", "semi-major"}))
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs(t);
     cmd.add_option("--alert-exec", alert_exec,
                    "Shell command started (not waited for) at each tolerance alert; the alert is "
-                   "in EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_TOLERANCE, EOU_ALERT_LINE");
+                   "in EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_TOLERANCE, EOU_ALERT_LINE")
+        ->needs(t);
 }
 
 // ---- FollowInput ---------------------------------------------------------------------------

@@ -45,6 +45,22 @@ cases:
     stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
     exit: 2
     stderr_contains: ["eou: error:", "models/iscwsa-mwd-rev5.yaml:", "needs the total magnetic field", "--btotal"]
+  - name: run-follow-options-need-their-switch
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --idle-timeout, "5"]
+    exit: 2
+    stderr_contains: ["--idle-timeout requires --follow"]
+    stdout_empty: true
+  - name: run-alert-exec-needs-tolerance
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --alert-exec, "true"]
+    exit: 2
+    stderr_contains: ["--alert-exec requires --tolerance"]
+    stdout_empty: true
+  - name: run-tolerance-status-column
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --tolerance, "h=1m", --tolerance-policy, capability]
+    stdin: "# latitude_deg: 60\n# gravity_mps2: 9.80665\n# btotal_nT: 50000\n# dip_deg: 72\n# declination_deg: -4\nmd,inc,azi\n0,0,0\n300,0,0\n600,0,0\n"
+    exit: 1
+    stdout_contains: ["# tolerances: h=1m (judged at K = 2 sigma)", "# tolerance policy: capability", ",flags,status\n", ",,\n", ",,exceeded h=1m\n"]
+    stderr_contains: ["eou: alert: <stdin>:8: MD 300 m: tolerance h=1m exceeded (capability value"]
   # --- survey rules (docs/cli.md) ---
   - name: survey-no-header-columns
     args: [run, --model, models/iscwsa-mwd-rev4.yaml, --survey, "-"]
