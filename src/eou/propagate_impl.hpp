@@ -35,7 +35,9 @@ struct Plan {
     bool random_including_k = false; // XCL: e* = e, C_K = sum_{k<=K} e e^T
     std::optional<Formula> f_depth, f_inc, f_azi, f_north, f_east, f_vert;
     bool warned = false;
-    // Running state (docs/error-model.md §2.7).
+    // Running state (docs/error-model.md §2.7). Every field below that the block loop changes
+    // must also be saved and restored by Impl::PlanState (Propagator::next_newest), or the
+    // rows of a followed survey stop being the batch rows (tests/unit/streaming_test.cpp).
     double acc[kComponents] = {0, 0, 0, 0, 0, 0}; // R: sum e e^T
     double s[3] = {0, 0, 0};                       // S/W/G: running sum of e
     // Sections (docs/error-model.md §4.6): S/W/G sums restart at each flagged station, the finished sum

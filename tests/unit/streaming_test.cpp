@@ -4,6 +4,7 @@
 // Exact equality is intended: both paths run the same arithmetic in the same order.
 #include "cli/memory_limit.hpp"
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/iscwsa_json.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "eou/propagate.hpp"
 #include "eou/units.hpp"
@@ -167,13 +168,22 @@ TEST_P(Streaming, ChunkedEqualsWholeBitForBit) {
 // Following a survey (eou run --follow): each station's row is wanted when the station arrives,
 // before its successor. Propagator::next_newest() must give exactly the whole-well numbers
 // (docs/error-model.md §2.5: C_K needs stations <= K), and next() must not give it again.
-// With and without the exact random-walk propagation of docs/error-model.md §4.8.
+// Also with the exact random-walk propagation of docs/error-model.md §4.8 and with formula
+// weightings.
 TEST_P(Streaming, NewestStationOnArrivalEqualsWholeBitForBit) {
     const Case c = GetParam();
-    for (bool exact_rw : {false, true}) {
-        SCOPED_TRACE(exact_rw ? "exact random walk" : "default random walk");
+    // Variant 0: the model as shipped; 1: exact random walk (§4.8); 2: every weighting that
+    // has a formula equivalent evaluated as a formula (the ISCWSA JSON path, Kind::Formula).
+    for (int variant : {0, 1, 2}) {
+        SCOPED_TRACE("variant " + std::to_string(variant));
         ToolModel m = io::load_ipm_yaml_file(source_path(c.model));
-        if (exact_rw) m.parameters.gyro.random_walk_propagation = RandomWalkPropagation::Exact;
+        if (variant == 1) m.parameters.gyro.random_walk_propagation = RandomWalkPropagation::Exact;
+        if (variant == 2)
+            for (ErrorTerm& t : m.terms)
+                if (auto spec = io::builtin_formula(t.weighting)) {
+                    t.weighting = Weighting::Formula;
+                    t.formula = *spec;
+                }
         PropagationOptions o;
         o.per_term = true;
         if (std::string(c.model).find("gyro-ns-ct") != std::string::npos && !c.time_stamps)
