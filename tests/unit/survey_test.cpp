@@ -169,3 +169,53 @@ TEST(SurveyCsv, UnknownColumnWarningsAreCapped) {
     std::istringstream few("md,inc,azi,a,b\n0,0,0,1,2\n");
     EXPECT_EQ(io::read_survey_csv(few, "few.csv").warnings.size(), 2u);
 }
+
+// Row-error policies of the streaming reader (survey_csv.hpp RowErrorPolicy): Collect reports
+// every bad row together at the end; Stop throws at the first with its location, after the good
+// rows before it were delivered; Skip reports each bad row and delivers every good one, the MD
+// check continuing from the last good row.
+TEST(SurveyCsv, RowErrorPolicies) {
+    const std::string text = "md,inc,azi\n0,0,0\n10,1,2\n10,1,2\n20,x,2\n30,3,2\n";
+    auto read_all = [&](io::SurveyReadOptions o, std::size_t& delivered) {
+        std::istringstream in(text);
+        io::SurveyCsvReader r(in, "s.csv", o);
+        Survey s;
+        delivered = 0;
+        while (!r.done()) delivered += r.read(s, 1);
+        return s;
+    };
+    std::size_t n = 0;
+    try {
+        read_all({}, n);
+        FAIL() << "collect: no error";
+    } catch (const InputErrors& e) {
+        ASSERT_EQ(e.errors().size(), 2u);
+        EXPECT_EQ(format_location(e.errors()[0].where()), "s.csv:4:1");
+        EXPECT_EQ(format_location(e.errors()[1].where()), "s.csv:5:4");
+    }
+    io::SurveyReadOptions stop;
+    stop.row_errors = io::RowErrorPolicy::Stop;
+    std::size_t before = 0;
+    {
+        std::istringstream in(text);
+        io::SurveyCsvReader r(in, "s.csv", stop);
+        Survey s;
+        try {
+            while (!r.done()) before += r.read(s, 1);
+            FAIL() << "stop: no error";
+        } catch (const InputErrors& e) {
+            ASSERT_EQ(e.errors().size(), 1u);
+            EXPECT_EQ(format_location(e.errors()[0].where()), "s.csv:4:1");
+        }
+    }
+    EXPECT_EQ(before, 2u);
+    io::SurveyReadOptions skip;
+    skip.row_errors = io::RowErrorPolicy::Skip;
+    std::vector<std::string> skipped;
+    skip.skipped = [&](const InputError& e) { skipped.push_back(format_location(e.where())); };
+    const Survey s = read_all(skip, n);
+    EXPECT_EQ(n, 3u);
+    EXPECT_EQ(s.md, (std::vector<double>{0, 10, 30}));
+    EXPECT_EQ(s.line, (std::vector<int>{2, 3, 6}));
+    EXPECT_EQ(skipped, (std::vector<std::string>{"s.csv:4:1", "s.csv:5:4"}));
+}
