@@ -19,8 +19,8 @@
 #include "eou/well.hpp"
 
 #include <cmath>
-#include <iostream>
 #include <cstdint>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -101,9 +101,11 @@ int execute(const RunOptions& o, Context& ctx) {
     if (live.active() && o.per_term)
         throw Error("--tolerance judges the station table; it cannot be combined with --per-term");
     io::SurveyReadOptions ro = o.well.read_options();
+    Progress* progress = nullptr; // the bar below, once it exists
     if (o.live.on_error == "skip") {
         ro.row_errors = io::RowErrorPolicy::Skip;
-        ro.skipped = [&ctx](const InputError& e) {
+        ro.skipped = [&ctx, &progress](const InputError& e) {
+            if (progress) progress->finish(); // a warning starts its own line
             ctx.warn(std::string(e.what()) + " (row skipped: --on-error skip)");
         };
     } else if (o.live.on_error == "stop" || follow) {
@@ -124,6 +126,7 @@ int execute(const RunOptions& o, Context& ctx) {
     for (const auto& w : reader.warnings()) ctx.warn(w);
     const Survey& survey = reader.header();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
+    progress = &bar;
     std::unique_ptr<StationSource> stations;
     if (follow) stations = std::make_unique<FollowedStations>(reader);
     else stations = std::make_unique<CsvStations>(*source, bar);

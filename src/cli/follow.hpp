@@ -29,7 +29,7 @@ struct FollowOptions {
     std::vector<std::string> tolerances;
     std::string tolerance_policy = "as-built", metric = "semi-major";
     std::string alert_exec;
-    void add(CLI::App& cmd);
+    void add(CLI::App &cmd);
 };
 
 // The survey's bytes as they arrive. PATH "-": standard input (descriptor 0, or `stdin_stream`
@@ -40,15 +40,15 @@ struct FollowOptions {
 // input (the caller flushes its rows there, so every row is out before the next line is awaited).
 class FollowInput {
 public:
-    FollowInput(const std::string& path, std::istream& stdin_stream, double idle_timeout_s);
+    FollowInput(const std::string &path, std::istream &stdin_stream, double idle_timeout_s);
     ~FollowInput();
-    FollowInput(const FollowInput&) = delete;
-    FollowInput& operator=(const FollowInput&) = delete;
+    FollowInput(const FollowInput &) = delete;
+    FollowInput &operator=(const FollowInput &) = delete;
 
-    std::size_t read_some(char* dst, std::size_t n);
+    std::size_t read_some(char *dst, std::size_t n);
     std::function<void()> before_wait;
     bool timed_out() const { return timed_out_; }
-    const std::string& name() const { return name_; }
+    const std::string &name() const { return name_; }
 
 private:
     // Waits up to `ms` milliseconds (-1: for ever) for input; false when the time ran out.
@@ -56,7 +56,7 @@ private:
     int remaining_ms() const; // of the idle timeout, -1 without one
 
     std::string name_;
-    std::istream* stream_ = nullptr;
+    std::istream *stream_ = nullptr;
     int fd_ = -1;
     bool own_fd_ = false;
     bool tail_ = false; // a regular file: wait at its end
@@ -71,9 +71,9 @@ private:
 // rows written before an error or an interrupt stay (docs/cli.md "Following a survey").
 class TableOutput {
 public:
-    TableOutput(const std::string& path, std::ostream& stdout_stream, bool follow);
+    TableOutput(const std::string &path, std::ostream &stdout_stream, bool follow);
     ~TableOutput();
-    std::ostream& stream() { return *out_; }
+    std::ostream &stream() { return *out_; }
     // Flushes, checks every write (OutputError naming the file and the reason) and, for an
     // AtomicFile, renames it into place.
     void commit();
@@ -85,7 +85,7 @@ private:
     std::unique_ptr<io::AtomicFile> atomic_;
     std::unique_ptr<io::FdStreamBuf> direct_buf_;
     std::unique_ptr<std::ostream> direct_;
-    std::ostream* out_ = nullptr;
+    std::ostream *out_ = nullptr;
 };
 
 // Starts CMD with /bin/sh -c for each alert, without waiting: its stdin is /dev/null, its
@@ -94,15 +94,15 @@ private:
 // are reaped at the next alert and by reap(); a failed start is a warning.
 class AlertExec {
 public:
-    AlertExec(std::string command, const Context& ctx) : command_(std::move(command)), ctx_(ctx) {}
+    AlertExec(std::string command, const Context &ctx) : command_(std::move(command)), ctx_(ctx) {}
     ~AlertExec();
     bool active() const { return !command_.empty(); }
-    void run(const std::vector<std::string>& environment);
+    void run(const std::vector<std::string> &environment);
     void reap();
 
 private:
     std::string command_;
-    const Context& ctx_;
+    const Context &ctx_;
     std::vector<pid_t> running_;
 };
 
@@ -111,16 +111,16 @@ private:
 // exceeded there, empty otherwise) and one alert per limit at the first station exceeding it.
 class LiveTolerance {
 public:
-    LiveTolerance(const FollowOptions& o);
+    LiveTolerance(const FollowOptions &o);
     bool active() const { return !tolerances_.empty(); }
-    std::vector<std::string> header_lines(const std::string& k_text) const; // K as text
+    std::vector<std::string> header_lines(const std::string &k_text) const; // K as text
 
     struct Alert {
         std::string message; // "MD 812.5 m (survey.csv:40): h=5cm exceeded: ..."
         std::string tolerance;
     };
     // Status cell of row r (its k_sigma at the run's K); the first exceedances go to `alerts`.
-    std::string status(const StationRow& r, const std::string& source, std::vector<Alert>& alerts);
+    std::string status(const StationRow &r, const std::string &source, std::vector<Alert> &alerts);
 
 private:
     std::vector<Tolerance> tolerances_;

@@ -25,7 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
+extern char **environ;
 
 namespace {
 
@@ -39,9 +39,10 @@ constexpr int kHangGuardMs = 60000; // only against a hang
 class Eou {
 public:
     // The eou binary with `args`, or with shell = true, /bin/sh -c args[0] (a pipeline).
-    explicit Eou(const std::vector<std::string>& args, bool shell = false) {
+    explicit Eou(const std::vector<std::string> &args, bool shell = false) {
         int in[2], out[2], err[2];
-        if (::pipe(in) || ::pipe(out) || ::pipe(err)) throw std::runtime_error("pipe");
+        if (::pipe(in) || ::pipe(out) || ::pipe(err))
+            throw std::runtime_error("pipe");
         posix_spawn_file_actions_t fa;
         posix_spawn_file_actions_init(&fa);
         posix_spawn_file_actions_adddup2(&fa, in[0], 0);
@@ -52,10 +53,12 @@ public:
         posix_spawn_file_actions_addchdir_np(&fa, EOU_SOURCE_DIR);
         const std::string program = shell ? "/bin/sh" : EOU_BINARY;
         std::vector<std::string> argv_s{program};
-        if (shell) argv_s.push_back("-c");
+        if (shell)
+            argv_s.push_back("-c");
         argv_s.insert(argv_s.end(), args.begin(), args.end());
-        std::vector<char*> argv;
-        for (auto& a : argv_s) argv.push_back(a.data());
+        std::vector<char *> argv;
+        for (auto &a : argv_s)
+            argv.push_back(a.data());
         argv.push_back(nullptr);
         if (::posix_spawn(&pid_, program.c_str(), &fa, nullptr, argv.data(), environ) != 0)
             throw std::runtime_error("spawn");
@@ -76,35 +79,42 @@ public:
         ::close(out_);
         ::close(err_);
     }
-    void write(const std::string& s) {
+    void write(const std::string &s) {
         ASSERT_EQ(::write(in_, s.data(), s.size()), static_cast<ssize_t>(s.size()));
     }
     void close_stdin() {
-        if (in_ >= 0) ::close(in_);
+        if (in_ >= 0)
+            ::close(in_);
         in_ = -1;
     }
     // Reads stdout until `done(out)` holds; false after the hang guard or at the end of stdout.
     template <class Pred> bool wait_out(Pred done) {
-        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
+        const auto until =
+            std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
         while (!done(out)) {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                                  until - std::chrono::steady_clock::now()).count();
-            if (left <= 0) return false;
+                                  until - std::chrono::steady_clock::now())
+                                  .count();
+            if (left <= 0)
+                return false;
             pollfd p{out_, POLLIN, 0};
-            if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
+            if (::poll(&p, 1, static_cast<int>(left)) <= 0)
+                continue;
             char buf[65536];
             const ssize_t got = ::read(out_, buf, sizeof buf);
-            if (got <= 0) return done(out);
+            if (got <= 0)
+                return done(out);
             out.append(buf, static_cast<std::size_t>(got));
         }
         return true;
     }
     // Reads stdout and stderr to their ends and returns the exit code.
     int finish() {
-        wait_out([](const std::string&) { return false; });
+        wait_out([](const std::string &) { return false; });
         char buf[65536];
         ssize_t got;
-        while ((got = ::read(err_, buf, sizeof buf)) > 0) err.append(buf, static_cast<std::size_t>(got));
+        while ((got = ::read(err_, buf, sizeof buf)) > 0)
+            err.append(buf, static_cast<std::size_t>(got));
         int status = 0;
         ::waitpid(pid_, &status, 0);
         pid_ = -1;
@@ -118,13 +128,14 @@ private:
 };
 
 // The data rows of a CSV station table: the lines after the column line.
-std::vector<std::string> rows_of(const std::string& csv) {
+std::vector<std::string> rows_of(const std::string &csv) {
     std::vector<std::string> rows;
     std::istringstream in(csv);
     std::string line;
     bool columns = false;
     while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
+        if (line.empty() || line[0] == '#')
+            continue;
         if (!columns) {
             columns = true;
             continue;
@@ -134,7 +145,7 @@ std::vector<std::string> rows_of(const std::string& csv) {
     return rows;
 }
 
-std::size_t complete_rows(const std::string& out) {
+std::size_t complete_rows(const std::string &out) {
     const std::size_t end = out.rfind('\n');
     return end == std::string::npos ? 0 : rows_of(out.substr(0, end + 1)).size();
 }
@@ -144,7 +155,7 @@ struct Lines {
     std::string head;
     std::vector<std::string> data;
 };
-Lines survey_lines(const std::string& path) {
+Lines survey_lines(const std::string &path) {
     Lines l;
     std::istringstream in(read_file(source_path(path)));
     std::string line;
@@ -152,7 +163,8 @@ Lines survey_lines(const std::string& path) {
     while (std::getline(in, line)) {
         if (!header) {
             l.head += line + '\n';
-            if (!line.empty() && line[0] != '#') header = true;
+            if (!line.empty() && line[0] != '#')
+                header = true;
             continue;
         }
         l.data.push_back(line + '\n');
@@ -161,7 +173,7 @@ Lines survey_lines(const std::string& path) {
 }
 
 TEST(FollowCli, EachRowIsOutBeforeTheNextLineIsWrittenAndRowsEqualBatch) {
-    for (const char* model : {"models/iscwsa-mwd-rev5.yaml", "models/owsg-gyro-ns-ct.yaml"}) {
+    for (const char *model : {"models/iscwsa-mwd-rev5.yaml", "models/owsg-gyro-ns-ct.yaml"}) {
         SCOPED_TRACE(model);
         const Lines s = survey_lines("surveys/iscwsa-1.csv");
         ASSERT_GT(s.data.size(), 50u);
@@ -169,8 +181,9 @@ TEST(FollowCli, EachRowIsOutBeforeTheNextLineIsWrittenAndRowsEqualBatch) {
         e.write(s.head);
         for (std::size_t k = 0; k < s.data.size(); ++k) {
             e.write(s.data[k]);
-            ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
-                << "row " << k + 1 << " not written after its line; output so far:\n" << e.out;
+            ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+                << "row " << k + 1 << " not written after its line; output so far:\n"
+                << e.out;
         }
         e.close_stdin();
         EXPECT_EQ(e.finish(), 1) << e.err; // the tolerance is exceeded: exit 1 as in batch
@@ -188,8 +201,8 @@ TEST(FollowCli, EachRowIsOutBeforeTheNextLineIsWrittenAndRowsEqualBatch) {
 
 TEST(FollowCli, PerTermRowsEqualBatch) {
     const std::string text = read_file(source_path("surveys/iscwsa-1.csv"));
-    Eou e({"run", "--follow", "--per-term", "--model", "models/iscwsa-mwd-rev4.yaml",
-           "--survey", "-"});
+    Eou e({"run", "--follow", "--per-term", "--model", "models/iscwsa-mwd-rev4.yaml", "--survey",
+           "-"});
     e.write(text);
     e.close_stdin();
     ASSERT_EQ(e.finish(), 0) << e.err;
@@ -204,10 +217,12 @@ TEST(FollowCli, BadLineStopsWithItsLocationAndKeepsTheRowsWritten) {
     const Lines s = survey_lines("surveys/iscwsa-1.csv");
     Eou e({"run", "--follow", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"});
     e.write(s.head);
-    for (std::size_t k = 0; k < 5; ++k) e.write(s.data[k]);
-    ASSERT_TRUE(e.wait_out([](const std::string& o) { return complete_rows(o) == 5; })) << e.out;
+    for (std::size_t k = 0; k < 5; ++k)
+        e.write(s.data[k]);
+    ASSERT_TRUE(e.wait_out([](const std::string &o) { return complete_rows(o) == 5; })) << e.out;
     e.write("1e9,abc,0,0\n"); // line 17 of the stream: 11 leading lines + 5 rows + this
-    for (std::size_t k = 5; k < 8; ++k) e.write(s.data[k]);
+    for (std::size_t k = 5; k < 8; ++k)
+        e.write(s.data[k]);
     e.close_stdin();
     EXPECT_EQ(e.finish(), 2);
     EXPECT_NE(e.err.find("eou: error: <stdin>:17:5: column 'inc_deg': cannot parse \"abc\""),
@@ -220,7 +235,8 @@ TEST(FollowCli, SkipGoesOnAfterABadLine) {
     const Lines s = survey_lines("surveys/iscwsa-1.csv");
     std::string fed = s.head, good = s.head;
     for (std::size_t k = 0; k < s.data.size(); ++k) {
-        if (k == 10) fed += "5,1,2,3\n"; // MD not increasing
+        if (k == 10)
+            fed += "5,1,2,3\n"; // MD not increasing
         fed += s.data[k];
         good += s.data[k];
     }
@@ -232,14 +248,14 @@ TEST(FollowCli, SkipGoesOnAfterABadLine) {
     EXPECT_NE(e.err.find("eou: warning: <stdin>:22:1: MD = 5 is not greater"), std::string::npos)
         << e.err;
     EXPECT_NE(e.err.find("(row skipped: --on-error skip)"), std::string::npos);
-    const auto batch = run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"},
-                               good);
+    const auto batch =
+        run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"}, good);
     ASSERT_EQ(batch.exit_code, 0);
     EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
     // The batch run with --on-error skip gives the same rows and warning.
-    const auto skipped = run_cli({"run", "--on-error", "skip", "--model",
-                                  "models/iscwsa-mwd-rev5.yaml", "--survey", "-"},
-                                 fed);
+    const auto skipped = run_cli(
+        {"run", "--on-error", "skip", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"},
+        fed);
     EXPECT_EQ(skipped.exit_code, 0);
     EXPECT_EQ(rows_of(skipped.out), rows_of(batch.out));
     EXPECT_NE(skipped.err.find("<stdin>:22:1: MD = 5"), std::string::npos) << skipped.err;
@@ -254,19 +270,21 @@ TEST(FollowCli, GrowingFileIsFollowedUntilTheIdleTimeout) {
     }
     Eou e({"run", "--follow", "--idle-timeout", "1", "--model", "models/iscwsa-mwd-rev5.yaml",
            "--survey", path});
-    ASSERT_TRUE(e.wait_out([](const std::string& o) { return complete_rows(o) == 2; })) << e.out;
+    ASSERT_TRUE(e.wait_out([](const std::string &o) { return complete_rows(o) == 2; })) << e.out;
     for (std::size_t k = 2; k < 6; ++k) {
         {
             std::ofstream f(path, std::ios::app);
             f << s.data[k];
         }
-        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
-            << "appended line " << k << " not followed:\n" << e.out;
+        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            << "appended line " << k << " not followed:\n"
+            << e.out;
     }
     EXPECT_EQ(e.finish(), 0) << e.err; // ends by itself once the file stops growing
     EXPECT_NE(e.err.find("--idle-timeout"), std::string::npos) << e.err;
     std::string part = s.head;
-    for (std::size_t k = 0; k < 6; ++k) part += s.data[k];
+    for (std::size_t k = 0; k < 6; ++k)
+        part += s.data[k];
     const auto batch =
         run_cli({"run", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-"}, part);
     EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
@@ -287,7 +305,8 @@ TEST(FollowCli, AlertExecRunsTheCommandWithTheAlert) {
         std::stringstream ss;
         ss << f.rdbuf();
         alerts = ss.str();
-        if (std::count(alerts.begin(), alerts.end(), '\n') == 2) break;
+        if (std::count(alerts.begin(), alerts.end(), '\n') == 2)
+            break;
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     EXPECT_NE(alerts.find("h=50cm "), std::string::npos) << alerts;
@@ -309,7 +328,7 @@ std::string raw_log(int stations) {
     return s.str();
 }
 
-std::vector<std::string> data_lines(const std::string& text, std::string& head) {
+std::vector<std::string> data_lines(const std::string &text, std::string &head) {
     std::vector<std::string> lines;
     std::istringstream in(text);
     std::string line;
@@ -317,7 +336,8 @@ std::vector<std::string> data_lines(const std::string& text, std::string& head) 
     while (std::getline(in, line)) {
         if (!header) {
             head += line + '\n';
-            if (!line.empty() && line[0] != '#') header = true;
+            if (!line.empty() && line[0] != '#')
+                header = true;
         } else {
             lines.push_back(line + '\n');
         }
@@ -333,8 +353,9 @@ TEST(FollowCli, SurveyFollowWritesEachStationBeforeTheNextReading) {
     e.write(head);
     for (std::size_t k = 0; k < lines.size(); ++k) {
         e.write(lines[k]);
-        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
-            << "station " << k + 1 << " not written after its reading:\n" << e.out;
+        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            << "station " << k + 1 << " not written after its reading:\n"
+            << e.out;
     }
     e.close_stdin();
     EXPECT_EQ(e.finish(), 0) << e.err;
@@ -347,7 +368,8 @@ TEST(FollowCli, SurveyFollowPipedIntoRunFollowGivesEachRowInTurn) {
     const std::string log = raw_log(40);
     std::string head;
     const auto lines = data_lines(log, head);
-    const std::string params = " --latitude 60 --gravity 9.80665 --btotal 50000 --dip 72 --declination 4";
+    const std::string params =
+        " --latitude 60 --gravity 9.80665 --btotal 50000 --dip 72 --declination 4";
     const std::string eou = std::string("'") + EOU_BINARY + "'";
     Eou e({eou + " survey --follow - --declination 4 | " + eou +
            " run --follow --model models/iscwsa-mwd-rev5.yaml --survey -" + params},
@@ -355,8 +377,9 @@ TEST(FollowCli, SurveyFollowPipedIntoRunFollowGivesEachRowInTurn) {
     e.write(head);
     for (std::size_t k = 0; k < lines.size(); ++k) {
         e.write(lines[k]);
-        ASSERT_TRUE(e.wait_out([&](const std::string& o) { return complete_rows(o) == k + 1; }))
-            << "row " << k + 1 << " not through the pipeline:\n" << e.out;
+        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            << "row " << k + 1 << " not through the pipeline:\n"
+            << e.out;
     }
     e.close_stdin();
     EXPECT_EQ(e.finish(), 0) << e.err;
