@@ -20,11 +20,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -61,16 +63,31 @@ private:
     Progress& bar_;
 };
 
-// A followed survey's reader as the façade's station source (no progress bar).
+// A followed survey's reader as the façade's station source (no progress bar): gives the
+// stations that have arrived, waiting only for the first, so a burst of lines is computed in
+// blocks and a trickle one station at a time (RunSettings::follow gives the newest eagerly).
 class FollowedStations : public StationSource {
 public:
-    explicit FollowedStations(io::SurveyCsvReader& r) : r_(r) {}
+    FollowedStations(io::SurveyCsvReader& r, const FollowInput& in) : r_(r), in_(in) {}
     const Survey& header() const override { return r_.header(); }
-    std::size_t read(Survey& chunk, std::size_t max) override { return r_.read(chunk, max); }
-    bool done() const override { return r_.done(); }
+    std::size_t read(Survey& chunk, std::size_t max) override {
+        if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
+        std::size_t got = r_.read(chunk, 1);
+        try {
+            while (got > 0 && got < max && !r_.done() && (r_.line_ready() || in_.input_ready()))
+                got += r_.read(chunk, 1);
+        } catch (...) {
+            // A bad line after good ones: the good ones are computed and written first.
+            pending_ = std::current_exception();
+        }
+        return got;
+    }
+    bool done() const override { return !pending_ && r_.done(); }
 
 private:
     io::SurveyCsvReader& r_;
+    const FollowInput& in_;
+    std::exception_ptr pending_;
 };
 
 std::string deg_text(double rad) { return io::number_text(rad / units::kDeg, 10); }
@@ -128,7 +145,7 @@ int execute(const RunOptions& o, Context& ctx) {
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
     progress = &bar;
     std::unique_ptr<StationSource> stations;
-    if (follow) stations = std::make_unique<FollowedStations>(reader);
+    if (follow) stations = std::make_unique<FollowedStations>(reader, *input);
     else stations = std::make_unique<CsvStations>(*source, bar);
     RunSettings rs;
     rs.cli = cli_params;

@@ -114,6 +114,18 @@ bool FollowInput::wait_readable(int ms) {
     }
 }
 
+bool FollowInput::input_ready() const {
+    if (stream_) return true; // in memory: never waits
+    if (timed_out_) return false;
+    if (tail_) {
+        struct stat st {};
+        const off_t at = ::lseek(fd_, 0, SEEK_CUR);
+        return ::fstat(fd_, &st) == 0 && at >= 0 && st.st_size > at;
+    }
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, 0) > 0;
+}
+
 std::size_t FollowInput::read_some(char *dst, std::size_t n) {
     if (stream_) { // an in-memory stream (tests): whatever it holds, then the end
         if (!stream_->good() || !stream_->rdbuf())

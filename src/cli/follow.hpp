@@ -46,6 +46,8 @@ public:
     FollowInput &operator=(const FollowInput &) = delete;
 
     std::size_t read_some(char *dst, std::size_t n);
+    // True when read_some() would return bytes without waiting.
+    bool input_ready() const;
     std::function<void()> before_wait;
     bool timed_out() const { return timed_out_; }
     const std::string &name() const { return name_; }

@@ -73,7 +73,7 @@ struct WellRun::Impl {
         for (auto *v : {&chunk.md, &chunk.inc, &chunk.azi, &chunk.tvd, &chunk.time_s})
             v->clear();
         chunk.line.clear();
-        const std::size_t got = source->read(chunk, settings.follow ? 1 : kStreamChunk);
+        const std::size_t got = source->read(chunk, kStreamChunk);
         if (got > 0) {
             prep.add(chunk, geometry, positions);
             window.append(chunk, positions);

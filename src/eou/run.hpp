@@ -41,10 +41,11 @@ struct RunSettings {
     // covariance ("the covariance of model X").
     std::string source_name;
     std::string covariance_name = "the covariance";
-    // Streaming only: read the source one station at a time and give each station's row as
-    // soon as it is read, before its successor (following a survey as it is drilled; the rows
-    // are bit-identical to the other forms, Propagator::next_newest). next() then yields
-    // blocks of one row and blocks in StationSource::read while the source waits for input.
+    // Streaming only: give each station's row as soon as it has been read, before its
+    // successor (following a survey as it is drilled; the rows are bit-identical to the other
+    // forms, Propagator::next_newest). A source that follows a live input returns from read()
+    // with the stations that have arrived (at least one, unless it has ended); next() blocks
+    // in StationSource::read while the source waits for input.
     bool follow = false;
 };
 

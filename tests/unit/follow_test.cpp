@@ -231,6 +231,28 @@ TEST(FollowCli, BadLineStopsWithItsLocationAndKeepsTheRowsWritten) {
     EXPECT_EQ(rows_of(e.out).size(), 5u) << "the rows before the bad line stay";
 }
 
+// The same in one burst: the good lines read together with the bad one are still computed and
+// written before the run stops.
+TEST(FollowCli, BadLineInABurstKeepsTheRowsBeforeIt) {
+    const Lines s = survey_lines("surveys/iscwsa-1.csv");
+    std::string burst = s.head;
+    for (std::size_t k = 0; k < 5; ++k) burst += s.data[k];
+    burst += "1e9,abc,0,0\n";
+    for (std::size_t k = 5; k < 8; ++k) burst += s.data[k];
+    for (const char* out : {"-", "file"}) {
+        SCOPED_TRACE(out);
+        const std::string path = eou::test::temp_dir() + "/rows.csv";
+        Eou e({"run", "--follow", "--model", "models/iscwsa-mwd-rev5.yaml", "--survey", "-",
+               "-o", std::string(out) == "-" ? "-" : path});
+        e.write(burst);
+        e.close_stdin();
+        EXPECT_EQ(e.finish(), 2);
+        EXPECT_NE(e.err.find("<stdin>:17:5: column 'inc_deg'"), std::string::npos) << e.err;
+        const std::string written = std::string(out) == "-" ? e.out : read_file(path);
+        EXPECT_EQ(rows_of(written).size(), 5u) << written;
+    }
+}
+
 TEST(FollowCli, SkipGoesOnAfterABadLine) {
     const Lines s = survey_lines("surveys/iscwsa-1.csv");
     std::string fed = s.head, good = s.head;

@@ -140,6 +140,11 @@ bool LineReader::next(std::string_view &line) {
     return true;
 }
 
+bool LineReader::has_line() const {
+    if (scan_ < end_ && std::memchr(buf_.get() + scan_, '\n', end_ - scan_)) return true;
+    return eof_ && pos_ < end_;
+}
+
 int location_line(std::int64_t line) {
     return line > INT_MAX ? INT_MAX : static_cast<int>(line);
 }

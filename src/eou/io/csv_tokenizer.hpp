@@ -53,6 +53,9 @@ public:
     // false at the end of the input. Throws InputError at `name:line:1` for a line longer than
     // the cap.
     bool next(std::string_view &line);
+    // True when next() can return a line without reading more input (its newline is buffered,
+    // or the input has ended with bytes left).
+    bool has_line() const;
     // 1-based number of the line last returned (0 before the first).
     std::int64_t line_number() const { return line_no_; }
     // True when the underlying stream or file reported a read error.

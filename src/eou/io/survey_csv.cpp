@@ -383,6 +383,7 @@ std::size_t SurveyCsvReader::read(Survey& out, std::size_t max_stations) {
 }
 bool SurveyCsvReader::done() const { return impl_->done; }
 std::size_t SurveyCsvReader::stations_read() const { return impl_->count; }
+bool SurveyCsvReader::line_ready() const { return !impl_->done && impl_->lines.has_line(); }
 
 SurveyCsvFile::SurveyCsvFile(const std::string& path, std::istream& stdin_stream,
                              const SurveyReadOptions& options) {

@@ -65,6 +65,10 @@ public:
     std::size_t read(Survey& out, std::size_t max_stations);
     bool done() const;
     std::size_t stations_read() const;
+    // True when a complete line is buffered, so that read() of one more station needs no more
+    // input (unless that line is a comment or a bad row). A followed run reads what has
+    // arrived, then computes, instead of waiting.
+    bool line_ready() const;
 
 private:
     struct Impl;
