@@ -198,7 +198,12 @@ TEST(CsvTokenizer, ReadSomeSourceGivesEachLineOnceItsNewlineIsRead) {
         std::vector<std::string> got;
         std::string_view line;
         std::size_t line_end = 0; // offset just past the newline of the line returned
-        while (r.next(line)) {
+        for (;;) {
+            // has_line(): the next line needs no more input.
+            const bool ready = r.has_line();
+            const std::size_t calls = src->calls;
+            if (!r.next(line)) break;
+            if (ready) EXPECT_EQ(src->calls, calls) << "has_line() but the source was read";
             got.emplace_back(line);
             EXPECT_EQ(r.line_number(), static_cast<std::int64_t>(got.size()));
             const std::size_t nl = text.find('\n', line_end);
