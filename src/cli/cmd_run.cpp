@@ -1,5 +1,7 @@
-// eou run -- docs/cli.md "eou run". Streams the station table block by block.
+// eou run -- docs/cli.md "eou run". Streams the station table block by block; --follow writes
+// each row as its station arrives (follow.hpp, docs/cli.md "Following a survey").
 #include "cli/app.hpp"
+#include "cli/follow.hpp"
 #include "cli/program_options.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
@@ -20,11 +22,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace eou::cli {
 
@@ -40,6 +47,7 @@ struct RunOptions {
     std::string program;              // --program FILE
     std::vector<std::string> legs;    // --leg MODEL:TO_MD
     WellOptions well;
+    FollowOptions live; // --follow, --idle-timeout, --on-error, --tolerance, --alert-exec
 };
 
 // The survey CSV reader as the façade's station source; draws the progress bar between chunks.
@@ -108,6 +116,33 @@ LoadedTools sidetrack_header_tools(const LoadedSidetrack& side, const ProgramSpe
     return t;
 }
 
+// A followed survey's reader as the façade's station source (no progress bar): gives the
+// stations that have arrived, waiting only for the first, so a burst of lines is computed in
+// blocks and a trickle one station at a time (RunSettings::follow gives the newest eagerly).
+class FollowedStations : public StationSource {
+public:
+    FollowedStations(io::SurveyCsvReader& r, const FollowInput& in) : r_(r), in_(in) {}
+    const Survey& header() const override { return r_.header(); }
+    std::size_t read(Survey& chunk, std::size_t max) override {
+        if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
+        std::size_t got = r_.read(chunk, 1);
+        try {
+            while (got > 0 && got < max && !r_.done() && (r_.line_ready() || in_.input_ready()))
+                got += r_.read(chunk, 1);
+        } catch (...) {
+            // A bad line after good ones: the good ones are computed and written first.
+            pending_ = std::current_exception();
+        }
+        return got;
+    }
+    bool done() const override { return !pending_ && r_.done(); }
+
+private:
+    io::SurveyCsvReader& r_;
+    const FollowInput& in_;
+    std::exception_ptr pending_;
+};
+
 std::string deg_text(double rad) { return io::number_text(rad / units::kDeg, 10); }
 
 std::string num_text(double v) { return io::number_text(v, 10); }
@@ -148,12 +183,44 @@ int execute(const RunOptions& o, Context& ctx) {
     // Streaming: the survey is read, prepared and propagated in chunks (run.hpp), and rows are
     // written as they are computed, so memory does not grow with the number of stations. A
     // sidetrack (docs/survey-program.md §5) is combined with its parents in memory first.
+    // Following (--follow, or stdin on a terminal): read as it arrives, one row per station.
     const bool sidetrack = spec.given && !spec.file.parent.empty();
+    const bool follow =
+        o.live.follow || (survey_path == "-" && &ctx.in == &std::cin && ::isatty(0));
+    if (sidetrack && o.live.follow)
+        throw Error("--follow reads one survey as it arrives; a sidetrack is combined with its "
+                    "parent's survey first, so it cannot be followed (follow its own survey with "
+                    "--leg, tied on at the kick-off, instead)");
+    LiveTolerance live(o.live);
+    if (live.active() && o.per_term)
+        throw Error("--tolerance judges the station table; it cannot be combined with --per-term");
+    io::SurveyReadOptions ro = o.well.read_options();
+    Progress* progress = nullptr; // the bar below, once it exists
+    if (o.live.on_error == "skip") {
+        ro.row_errors = io::RowErrorPolicy::Skip;
+        ro.skipped = [&ctx, &progress](const InputError& e) {
+            if (progress) progress->finish(); // a warning starts its own line
+            ctx.warn(std::string(e.what()) + " (row skipped: --on-error skip)");
+        };
+    } else if (o.live.on_error == "stop" || follow) {
+        ro.row_errors = io::RowErrorPolicy::Stop;
+    }
     std::optional<LoadedSidetrack> side;
-    if (sidetrack) side = load_sidetrack(spec, survey_path, o.well.read_options(), ctx);
+    if (sidetrack) side = load_sidetrack(spec, survey_path, ro, ctx);
     std::optional<io::SurveyCsvFile> source;
-    if (!sidetrack) source.emplace(survey_path, ctx.in, o.well.read_options());
-    io::SurveyCsvReader* reader = sidetrack ? nullptr : &source->reader();
+    std::unique_ptr<FollowInput> input;
+    std::unique_ptr<io::SurveyCsvReader> followed;
+    if (sidetrack) {
+    } else if (follow) {
+        input = std::make_unique<FollowInput>(survey_path, ctx.in, o.live.idle_timeout);
+        FollowInput* in = input.get();
+        followed = std::make_unique<io::SurveyCsvReader>(
+            [in](char* dst, std::size_t n) { return in->read_some(dst, n); }, in->name(), ro);
+    } else {
+        source.emplace(survey_path, ctx.in, ro);
+    }
+    io::SurveyCsvReader* reader =
+        sidetrack ? nullptr : follow ? followed.get() : &source->reader();
     if (reader)
         for (const auto& w : reader->warnings()) ctx.warn(w);
     const Survey& survey = sidetrack ? side->well.survey : reader->header();
@@ -167,12 +234,11 @@ int execute(const RunOptions& o, Context& ctx) {
     const WellTools tools = sidetrack ? side->well.tools : spec.given ? loaded.tools : WellTools(*single);
     const ToolModel& model = tools.first_model();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
-    std::optional<CsvStations> csv_stations;
-    std::optional<MemoryStations> memory_stations;
-    if (sidetrack) memory_stations.emplace(survey);
-    else csv_stations.emplace(*source, bar);
-    StationSource& stations = sidetrack ? static_cast<StationSource&>(*memory_stations)
-                                        : static_cast<StationSource&>(*csv_stations);
+    progress = &bar;
+    std::unique_ptr<StationSource> stations;
+    if (sidetrack) stations = std::make_unique<MemoryStations>(survey);
+    else if (follow) stations = std::make_unique<FollowedStations>(*reader, *input);
+    else stations = std::make_unique<CsvStations>(*source, bar);
     RunSettings rs;
     rs.cli = cli_params;
     rs.method = method;
@@ -180,7 +246,8 @@ int execute(const RunOptions& o, Context& ctx) {
     rs.propagation.per_term = o.per_term;
     rs.ellipsoid = !o.per_term; // the long format has no axis columns
     rs.propagation.time = o.well.time_base();
-    WellRun run(tools, stations, rs, [&ctx, &bar](const std::string& w) {
+    rs.follow = follow;
+    WellRun run(tools, *stations, rs, [&ctx, &bar](const std::string& w) {
         bar.finish(); // a warning starts its own line
         ctx.warn(w);
     });
@@ -212,9 +279,11 @@ int execute(const RunOptions& o, Context& ctx) {
                          "; depths read in " + depth_unit + ")");
     } else {
         header.push_back("survey: " + survey.source + " (" +
-                         (reader->done() ? std::to_string(reader->stations_read()) + " stations"
-                                         : "more than " + std::to_string(reader->stations_read()) +
-                                               " stations, streamed") +
+                         (follow ? std::string("followed: one row per station as it arrives")
+                          : reader->done()
+                              ? std::to_string(reader->stations_read()) + " stations"
+                              : "more than " + std::to_string(reader->stations_read()) +
+                                    " stations, streamed") +
                          ", depths read in " + depth_unit + ")");
     }
     if (filtered) {
@@ -253,6 +322,7 @@ int execute(const RunOptions& o, Context& ctx) {
     } else {
         header.push_back("sigma: " + sigma_label(o.sigma));
         header.push_back(io::station_units_line(ou.name, true));
+        for (const auto& line : live.header_lines(num_text(o.sigma))) header.push_back(line);
     }
 
     std::vector<std::string> columns;
@@ -273,17 +343,26 @@ int execute(const RunOptions& o, Context& ctx) {
         columns.push_back("flags");
         header.push_back("flags: validity rules a station breaks (inc-range, xy-gyrocompass, "
                          "gyro-continuous; docs/gyro-model.md §6), empty when valid");
+        if (live.active()) columns.push_back("status");
     }
     std::vector<ValidityCheck> validity;
     for (const ToolLeg& leg : tools.legs) validity.emplace_back(*leg.model);
     double prev_inc = 0;
 
-    io::AtomicFile file(o.output, ctx.out);
+    // A followed run writes -o FILE in place, row by row (docs/cli.md "Following a survey"):
+    // the rows written before an error or an interrupt stay. Otherwise the file is atomic.
+    TableOutput file(o.output, ctx.out, follow);
+    std::ostream& os = file.stream();
     io::TableWriter::Options wo;
     wo.reject_non_finite = true;
-    io::TableWriter rw(file.stream(), format, header, columns, wo);
+    io::TableWriter rw(os, format, header, columns, wo);
+    if (input) input->before_wait = [&rw] { rw.flush_rows(); };
+    AlertExec alert_exec(o.live.alert_exec, ctx);
+    std::vector<LiveTolerance::Alert> alerts;
+    bool exceeded = false;
     const double lu = ou.metres;
     WellRun::Block b;
+    try {
     while (run.next(b)) {
         for (const StationRow& r : b.rows) {
             const ValidityCheck& vc = validity[r.leg];
@@ -332,13 +411,40 @@ int execute(const RunOptions& o, Context& ctx) {
             io::write_station_cells(rw, r, lu, true);
             if (spec.given) rw.text(std::to_string(r.leg + 1));
             rw.text(ValidityCheck::names(vf));
+            if (live.active()) {
+                alerts.clear();
+                const std::string status = live.status(r, survey.source, alerts);
+                exceeded = exceeded || !status.empty();
+                rw.text(status);
+            }
             rw.end_row();
+            if (alerts.empty()) continue;
+            if (follow) rw.flush_rows(); // the row before its alert
+            for (const auto& a : alerts) {
+                ctx.err << "eou: alert: " << a.message << std::endl;
+                alert_exec.run({"EOU_ALERT_MESSAGE=" + a.message,
+                                "EOU_ALERT_MD_M=" + io::number_text(r.md, 10),
+                                "EOU_ALERT_TOLERANCE=" + a.tolerance,
+                                "EOU_ALERT_LINE=" + std::to_string(r.line)});
+            }
         }
+    }
+    } catch (...) {
+        // Followed: the rows computed before the error are written out, not dropped with it.
+        if (follow) {
+            rw.flush_rows();
+            file.keep_written();
+        }
+        throw;
     }
     bar.finish();
     rw.finish();
     file.commit();
-    return kExitOk;
+    if (input && input->timed_out())
+        ctx.err << "eou: no input for " << io::number_text(o.live.idle_timeout, 6)
+                << " s (--idle-timeout): the run ends here\n";
+    alert_exec.reap();
+    return exceeded ? kExitCheckFailed : kExitOk;
 }
 
 } // namespace
@@ -366,6 +472,7 @@ void add_run_command(CLI::App& app, Context& ctx) {
                     "Replace the gyro drift/random-walk terms by a random azimuth term of this 1-sigma "
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");
     o->well.add(*cmd);
+    o->live.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }
 

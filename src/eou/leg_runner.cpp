@@ -206,7 +206,7 @@ void LegRunner::end_leg() {
     for (const auto& w : prop_->warnings()) warnings_.push_back(leg_label(tools_, leg_) + ": " + w);
 }
 
-bool LegRunner::next(Propagator::Block& out) {
+bool LegRunner::next(Propagator::Block& out, bool newest) {
     for (;;) {
         if (done_) return false;
         if (!prop_) {
@@ -215,7 +215,9 @@ bool LegRunner::next(Propagator::Block& out) {
         }
         route();
         Propagator::Block raw;
-        if (prop_->next(raw)) {
+        bool got = prop_->next(raw);
+        if (!got && newest && !closed_) got = prop_->next_newest(raw);
+        if (got) {
             const std::size_t first = prop_base_ + raw.first;
             std::size_t count = raw.count;
             if (first + count > leg_end_ && closed_) count = leg_end_ > first ? leg_end_ - first : 0;

@@ -33,8 +33,9 @@ public:
     void finish();                       // no more stations
 
     // The next block (global station numbers); false when more stations are needed or all are
-    // produced. leg(): the leg of the block's stations.
-    bool next(Propagator::Block& out);
+    // produced. leg(): the leg of the block's stations. `newest`: also give the newest station
+    // before its successor is known (Propagator::next_newest; following a live survey).
+    bool next(Propagator::Block& out, bool newest = false);
     std::size_t leg() const { return leg_; }
     bool exhausted() const { return done_; }
 

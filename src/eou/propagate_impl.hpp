@@ -35,7 +35,9 @@ struct Plan {
     bool random_including_k = false; // XCL: e* = e, C_K = sum_{k<=K} e e^T
     std::optional<Formula> f_depth, f_inc, f_azi, f_north, f_east, f_vert;
     bool warned = false;
-    // Running state (docs/error-model.md §2.7).
+    // Running state (docs/error-model.md §2.7). Every field below that the block loop changes
+    // must also be saved and restored by Impl::PlanState (Propagator::next_newest), or the
+    // rows of a followed survey stop being the batch rows (tests/unit/streaming_test.cpp).
     double acc[kComponents] = {0, 0, 0, 0, 0, 0}; // R: sum e e^T
     double s[3] = {0, 0, 0};                       // S/W/G: running sum of e
     // Sections (docs/error-model.md §4.6): S/W/G sums restart at each flagged station, the finished sum
@@ -234,6 +236,21 @@ struct Propagator::Impl {
     // Block loop and streaming window (propagate.cpp).
     void push(const WellGeometry& more);
     bool next(Block& block);
+    bool next_newest(Block& block);
+    void compute(std::size_t first, std::size_t count); // stations [first, first + count)
+    void expose(Block& block, std::size_t first, std::size_t count);
+
+    // next_newest(): the running state of every plan, saved before the newest station is
+    // computed and restored after, so that the station is computed again, now with its
+    // successor, when next() reaches it (every field of Plan that compute() changes).
+    struct PlanState {
+        double acc[kComponents], s[3], h, rw_s0, rw_h[3], rw_m[6], rw_g[3], fwd, fwi, fwa;
+        bool above, warned;
+    };
+    std::vector<PlanState> saved;
+    bool newest_given = false; // station `cursor` was already yielded by next_newest()
+    void save_state();
+    void restore_state();
 
     // Accumulation kernels (propagate_kernels.cpp).
     void accumulate(Plan& pl, std::size_t count, double** out, double** vec = nullptr,

@@ -150,7 +150,10 @@ struct WellRun::Impl {
     // The next raw block, reading more of the source as the propagator needs it.
     bool next_raw(Propagator::Block &b) {
         for (;;) {
-            if (multi() ? legs->next(b) : prop->next(b))
+            const bool newest = settings.follow && source;
+            if (multi() ? legs->next(b, newest) : prop->next(b))
+                return true;
+            if (newest && !multi() && prop->next_newest(b))
                 return true;
             if (!source || source->done())
                 return false;

@@ -4,6 +4,7 @@
 // Exact equality is intended: both paths run the same arithmetic in the same order.
 #include "cli/memory_limit.hpp"
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/iscwsa_json.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "eou/propagate.hpp"
 #include "eou/units.hpp"
@@ -160,6 +161,84 @@ TEST_P(Streaming, ChunkedEqualsWholeBitForBit) {
                 if (s.find("tie-on") == std::string::npos) w.push_back(s);
             return w;
         }());
+        EXPECT_EQ(prop->warnings(), ref.result.warnings);
+    }
+}
+
+// Following a survey (eou run --follow): each station's row is wanted when the station arrives,
+// before its successor. Propagator::next_newest() must give exactly the whole-well numbers
+// (docs/error-model.md §2.5: C_K needs stations <= K), and next() must not give it again.
+// Also with the exact random-walk propagation of docs/error-model.md §4.8 and with formula
+// weightings.
+TEST_P(Streaming, NewestStationOnArrivalEqualsWholeBitForBit) {
+    const Case c = GetParam();
+    // Variant 0: the model as shipped; 1: exact random walk (§4.8); 2: every weighting that
+    // has a formula equivalent evaluated as a formula (the ISCWSA JSON path, Kind::Formula).
+    for (int variant : {0, 1, 2}) {
+        SCOPED_TRACE("variant " + std::to_string(variant));
+        ToolModel m = io::load_ipm_yaml_file(source_path(c.model));
+        if (variant == 1) m.parameters.gyro.random_walk_propagation = RandomWalkPropagation::Exact;
+        if (variant == 2)
+            for (ErrorTerm& t : m.terms)
+                if (auto spec = io::builtin_formula(t.weighting)) {
+                    t.weighting = Weighting::Formula;
+                    t.formula = *spec;
+                }
+        PropagationOptions o;
+        o.per_term = true;
+        if (std::string(c.model).find("gyro-ns-ct") != std::string::npos && !c.time_stamps)
+            o.time.running_speed = 1000.0;
+        const std::string text = survey_text(c);
+        const Whole ref = whole(m, text, o);
+        const std::size_t n = ref.survey.size();
+        std::istringstream in(text);
+        io::SurveyCsvReader reader(in, "s.csv");
+        WellPreparer prep(m, reader.header(), params(), PositionMethod::MinimumCurvature);
+        std::optional<Propagator> prop;
+        Survey part;
+        WellGeometry g;
+        Positions pos;
+        std::size_t read = 0, produced = 0;
+        auto check = [&](const Propagator::Block& b) {
+            ASSERT_EQ(b.first, produced);
+            for (std::size_t j = 0; j < b.count; ++j) {
+                const std::size_t k = b.first + j;
+                const Cov6 t = ref.result.total.at(k);
+                const double want[6] = {t.nn, t.ee, t.vv, t.ne, t.nv, t.ev};
+                for (int comp = 0; comp < 6; ++comp) {
+                    ASSERT_EQ(b.total[comp][j], want[comp]) << "station " << k;
+                    for (std::size_t term = 0; term < b.per_term.size(); ++term) {
+                        const Cov6 pt = ref.result.per_term[term].at(k);
+                        const double pw[6] = {pt.nn, pt.ee, pt.vv, pt.ne, pt.nv, pt.ev};
+                        ASSERT_EQ(b.per_term[term][comp][j], pw[comp])
+                            << "station " << k << " term " << term;
+                    }
+                }
+            }
+            produced += b.count;
+        };
+        Propagator::Block b;
+        while (true) {
+            part = Survey{};
+            const std::size_t got = reader.read(part, 1);
+            if (got > 0) {
+                prep.add(part, g, pos);
+                read += got;
+                if (!prop) prop.emplace(m, g, prep.params(), o, Propagator::Streaming{});
+                else prop->push(g);
+                EXPECT_FALSE(prop->next(b)) << "next() gives nothing held back";
+                ASSERT_TRUE(prop->next_newest(b)) << "station " << read - 1;
+                ASSERT_EQ(b.count, 1u);
+                check(b);
+                if (::testing::Test::HasFatalFailure()) return;
+                EXPECT_FALSE(prop->next_newest(b)) << "the newest station is given once";
+                EXPECT_EQ(produced, read);
+            }
+            if (reader.done()) break;
+        }
+        prop->finish();
+        EXPECT_FALSE(prop->next(b)) << "nothing is given twice";
+        EXPECT_EQ(produced, n);
         EXPECT_EQ(prop->warnings(), ref.result.warnings);
     }
 }
