@@ -164,6 +164,7 @@ set(EOU_CLI_SOURCES
   src/cli/parallel.cpp
   src/cli/process.cpp
   src/cli/progress.cpp
+  src/cli/tolerance_options.cpp
   src/cli/well_options.cpp
 )
 # Always static: the CLI's own code, linked into the eou binary and the unit tests.

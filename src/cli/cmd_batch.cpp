@@ -2,6 +2,7 @@
 // library: eou/batch.hpp).
 #include "cli/app.hpp"
 #include "cli/progress.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "cli/batch_driver.hpp"
@@ -36,6 +37,7 @@ struct BatchCliOptions {
     double sigma = 2.0, outlier_sigma = 2.0, a_axis_azimuth = 0.0, probe_constant = 25000.0, checksum_limit = 3.0;
     unsigned jobs = 0;
     WellOptions well;
+    ToleranceOptions policy;
 };
 
 // The bundled model: ./models/..., else next to the binary (<bin>/../models, <bin>/../../models).
@@ -65,6 +67,7 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     bo.outlier_k = o.outlier_sigma;
     for (const auto& t : o.tolerances) bo.tolerances.push_back(parse_tolerance(t));
     bo.sigma = o.sigma;
+    bo.tolerance_rule.policy = o.policy.parsed_policy();
     driver.jobs = o.jobs;
     driver.out_dir = o.out_dir;
     driver.markdown = o.format == "md" || o.format == "markdown";
@@ -125,6 +128,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--fuse", o->fuse, "Repeat logs of one hole: inverse-variance (Eqs. 3.39-3.40), equal, linear, quadratic or cubic (Table 4.30)")->check(CLI::IsMember({"inverse-variance", "equal", "linear", "quadratic", "cubic"}))->capture_default_str();
     cmd->add_option("--outlier-sigma", o->outlier_sigma, "Repeat logs: report readings beyond K sigma of the other logs (thesis 3.6.2: 2; with pure noise 2 flags ~9 % of readings)")->capture_default_str();
     cmd->add_option("--method", o->method, "Position method: min-curvature or balanced-tangential")->check(CLI::IsMember({"min-curvature", "balanced-tangential"}))->capture_default_str();
+    o->policy.add(*cmd, false);
     o->well.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

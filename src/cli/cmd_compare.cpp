@@ -1,6 +1,7 @@
 // eou compare -- models × surveys against position tolerances. Exit 1 when a row fails.
 #include "cli/app.hpp"
 #include "cli/parallel.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/compare.hpp"
@@ -32,6 +33,7 @@ struct CompareCli {
     unsigned jobs = 2;
     std::string filtered_azimuth;
     WellOptions well;
+    ToleranceOptions policy;
 };
 
 int execute(const CompareCli& o, Context& ctx) {
@@ -44,6 +46,8 @@ int execute(const CompareCli& o, Context& ctx) {
     opt.sigma = o.sigma;
     opt.metric = o.metric == "axis" ? HorizontalMetric::Axis : HorizontalMetric::SemiMajor;
     opt.budget = o.budget;
+    opt.policy = o.policy.parsed_policy();
+    opt.designs = o.policy.design_references(o.surveys.size(), o.well, ctx.in);
     opt.cli = o.well.parameters();
     opt.time = o.well.time_base();
     const unsigned threads = std::max(1u, o.jobs);
@@ -89,13 +93,18 @@ int execute(const CompareCli& o, Context& ctx) {
     for (const auto& x : tol) ts += " " + x.text;
     t.comments.push_back(ts + " (all must hold at every station; h judged on the " +
                          (opt.metric == HorizontalMetric::Axis ? "N and E axes" : "horizontal ellipse semi-major axis") + ")");
-    t.comments.push_back("tolerance policy: " + policy_description({opt.policy, opt.metric}));
+    if (opt.designs.empty())
+        t.comments.push_back("tolerance policy: " + policy_description({opt.policy, opt.metric}));
+    else
+        for (std::size_t i = 0; i < opt.designs.size(); ++i)
+            t.comments.push_back("tolerance policy, survey " + o.surveys[i] + ": " +
+                                 policy_description({opt.policy, opt.metric}, opt.designs[i]));
     t.comments.push_back("sigma: " + sigma_label(o.sigma));
     t.comments.push_back("units: td, n, e, tvd, horiz_major, first_exceeded_md in " + ou.name +
                          "; worst_utilisation = max over stations of value / limit");
     t.comments.push_back("rows: best first (PASS before FAIL, then lower worst utilisation)");
     t.columns = {"model", "survey", "td", "n", "e", "tvd", "horiz_major", "worst_utilisation",
-                 "worst_tolerance", "first_exceeded_md", "verdict"};
+                 "worst_tolerance", "first_exceeded_md", "verdict", "policy"};
     if (o.budget)
         for (int i = 1; i <= 5; ++i) {
             t.columns.push_back("term_" + std::to_string(i));
@@ -112,6 +121,7 @@ int execute(const CompareCli& o, Context& ctx) {
         if (r.first_exceeded_md) c.push_back(*r.first_exceeded_md / lu);
         else c.push_back(std::monostate{});
         c.push_back(std::string(r.pass ? "PASS" : "FAIL"));
+        c.push_back(std::string(policy_name(opt.policy)));
         if (o.budget)
             for (std::size_t i = 0; i < 5; ++i) {
                 if (i < r.budget.size()) {
@@ -149,6 +159,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Also rank each gyro model with its drift/random-walk terms replaced by a random "
                     "azimuth term of this 1-sigma (0.25deg) or of an 'eou ekf --result' file");
+    o->policy.add(*cmd);
     o->well.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

@@ -2,11 +2,16 @@
 // of --survey; heads on a row at --spacing (east) or from --head-offsets.
 #include "cli/app.hpp"
 #include "cli/overlap_io.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
+#include "eou/io/compass_ipm.hpp"
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/survey_csv.hpp"
+#include "eou/run.hpp"
+#include "eou/tolerance.hpp"
 #include "eou/io/table.hpp"
 #include "eou/overlap.hpp"
 
@@ -22,18 +27,66 @@ namespace {
 struct OverlapCliOptions {
     OverlapInputs in;
     std::string output = "-", format = "csv";
+    std::vector<std::string> tolerances;
+    ToleranceOptions policy;
 };
+
+// --tolerance: every column judged as `eou compare` judges a survey (run_well's rows through
+// ToleranceCheck); the design of a column is vertical below its head (--spacing or
+// --head-offsets place the design heads; each survey is relative to its own head).
+bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
+    if (o.tolerances.empty())
+        return true;
+    std::vector<Tolerance> tol;
+    for (const auto &t : o.tolerances)
+        tol.push_back(parse_tolerance(t));
+    const ToleranceRule rule{o.policy.parsed_policy(), HorizontalMetric::SemiMajor};
+    const ToolModel model = io::load_model_file(o.in.model);
+    std::string ts;
+    for (const auto &t : tol)
+        ts += (ts.empty() ? "" : ", ") + t.text;
+    table.comments.push_back("tolerances: " + ts + "; policy: " + policy_description(rule));
+    bool all = true;
+    for (std::size_t i = 0; i < o.in.surveys.size(); ++i) {
+        const io::SurveyReadResult read =
+            io::read_survey_csv_file(o.in.surveys[i], ctx.in, o.in.well.read_options());
+        RunSettings rs;
+        rs.cli = o.in.well.parameters();
+        rs.sigma = o.in.sigma;
+        rs.ellipsoid = false;
+        rs.propagation.time = o.in.well.time_base();
+        const WellResult r = run_well(WellTools(model), read.survey, rs);
+        ToleranceCheck check(tol, rule);
+        for (const StationRow &row : r.rows)
+            check.add(row);
+        const std::size_t w = check.worst_tolerance();
+        std::string line = "column " + std::to_string(i + 1) + " tolerances (" +
+                           std::string(policy_name(rule.policy)) + "): ";
+        if (check.pass()) {
+            line += "PASS";
+        } else {
+            all = false;
+            line += "FAIL first exceeded at MD " + io::number_text(*check.first_exceeded_md(), 10) + " m";
+        }
+        line += "; worst utilisation " + io::number_text(check.worst(), 4) +
+                (w == std::string::npos ? "" : " (" + tol[w].text + ")");
+        table.comments.push_back(line);
+    }
+    return all;
+}
 
 int execute(const OverlapCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
     OverlapRun run = run_overlap(o.in, ctx);
     io::Table table = overlap_table(run);
+    const bool columns_pass = judge_columns(o, ctx, table);
     io::AtomicFile file(o.output, ctx.out);
     io::write_table(file.stream(), table, format);
     file.commit();
     bool fail = false;
     for (const auto &p : run.pairs)
         fail = fail || !p.pass;
+    fail = fail || !columns_pass;
     return fail ? kExitCheckFailed : kExitOk;
 }
 
@@ -47,6 +100,10 @@ void add_overlap_command(CLI::App &app, Context &ctx) {
         "its uncertainty and P(overlap < --min-overlap) per depth; exit 1 if a pair fails");
     add_overlap_options(*cmd, o->in);
     add_format_output_options(*cmd, o->format, o->output);
+    cmd->add_option("--tolerance,-t", o->tolerances,
+                    "Also judge every column: AXIS=LIMIT (h, n, e, tvd; 5cm, 1:75, 0.5%), "
+                    "repeatable; exit 1 if a column fails");
+    o->policy.add(*cmd, false);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }
 

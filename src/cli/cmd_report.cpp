@@ -2,6 +2,7 @@
 // tolerances and, for several surveys with --diameter, the column-overlap section.
 #include "cli/app.hpp"
 #include "cli/overlap_io.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/error.hpp"
@@ -32,6 +33,7 @@ struct ReportCliOptions {
     std::size_t ellipses = 10;
     OverlapInputs overlap; // geometry options only; surveys/model filled in here
     WellOptions well;
+    ToleranceOptions policy;
 };
 
 std::string file_bytes(const std::string &path) {
@@ -82,6 +84,8 @@ int execute(const ReportCliOptions &o, Context &ctx) {
     in.ellipses = o.ellipses;
     for (const auto &t : o.tolerances)
         in.tolerances.push_back(parse_tolerance(t));
+    in.tolerance_rule.policy = o.policy.parsed_policy();
+    in.designs = o.policy.design_references(o.surveys.size(), o.well, ctx.in);
     for (const auto &path : o.models) {
         ReportModel m;
         m.model = io::load_model_file(path);
@@ -169,6 +173,7 @@ void add_report_command(CLI::App &app, Context &ctx) {
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     add_overlap_options(*cmd, o->overlap, false);
+    o->policy.add(*cmd);
     o->well.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

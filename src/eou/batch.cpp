@@ -139,7 +139,7 @@ io::Table batch_summary_table(const BatchResult& r, const BatchOptions& o) {
                          "checksums in probe units");
     t.columns = {"hole", "file", "format", "date", "depth", "stations", "north_toe", "east_toe", "offset_toe",
                  "horiz_major_toe", "verticality", "worst_utilisation", "worst_tolerance", "verdict",
-                 "checksum_mean_a", "checksum_sigma_a", "checksum_mean_b", "checksum_sigma_b", "flagged",
+                 "policy", "checksum_mean_a", "checksum_sigma_a", "checksum_mean_b", "checksum_sigma_b", "flagged",
                  "outliers", "warnings", "error"};
     for (const auto& h : r.holes) {
         const bool ok = h.error.empty();
@@ -150,7 +150,9 @@ io::Table batch_summary_table(const BatchResult& r, const BatchOptions& o) {
                           n(h.offset), n(h.horiz_major),
                           ok && h.verticality > 0 ? io::Cell(h.verticality) : io::Cell(),
                           ok && !o.tolerances.empty() ? io::Cell(h.worst_utilisation) : io::Cell(),
-                          h.worst_tolerance, h.verdict, c(h.checksum_mean_a), c(h.checksum_sigma_a),
+                          h.worst_tolerance, h.verdict,
+                          o.tolerances.empty() ? std::string() : std::string(policy_name(o.tolerance_rule.policy)),
+                          c(h.checksum_mean_a), c(h.checksum_sigma_a),
                           c(h.checksum_mean_b), c(h.checksum_sigma_b), static_cast<std::int64_t>(h.flagged),
                           static_cast<std::int64_t>(h.outliers), static_cast<std::int64_t>(h.warnings), h.error});
     }

@@ -8,7 +8,8 @@
 namespace eou {
 
 CompareRow compare_one(const ToolModel& model, const Survey& survey,
-                       const std::vector<Tolerance>& tolerances, const CompareOptions& o) {
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& o,
+                       const DesignReference& design) {
     CompareRow row;
     row.survey = survey.source;
     RunSettings rs;
@@ -18,7 +19,7 @@ CompareRow compare_one(const ToolModel& model, const Survey& survey,
     rs.propagation.per_term = o.budget;
     rs.propagation.time = o.time;
     WellRun run(WellTools(model), survey, rs);
-    ToleranceCheck check(tolerances, {o.policy, o.metric});
+    ToleranceCheck check(tolerances, {o.policy, o.metric}, design);
     const std::size_t n = survey.size();
     WellRun::Block b;
     while (run.next(b)) {
@@ -63,7 +64,8 @@ std::vector<CompareRow> compare_all(const std::vector<ToolModel>& models,
     // deterministic whatever the thread count.
     for_each(total, [&](std::size_t i) {
         const std::size_t m = i / surveys.size(), s = i % surveys.size();
-        rows[i] = compare_one(models[m], surveys[s], tolerances, o);
+        rows[i] = compare_one(models[m], surveys[s], tolerances, o,
+                              o.designs.empty() ? vertical_design() : o.designs.at(s));
         rows[i].model = labels[m];
         rows[i].model_index = m;
         rows[i].survey_index = s;

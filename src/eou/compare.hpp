@@ -1,7 +1,8 @@
 // Model × survey comparison against position tolerances (`eou compare`).
 // Runs each well through the façade of `eou run` (run.hpp), so every number equals run's:
 // K·sqrt(C_NN), K·sqrt(C_EE), K·sqrt(C_VV), K·(horizontal semi-major) in m. Tolerances are judged
-// by ToleranceCheck (tolerance.hpp) under CompareOptions::policy (default: capability).
+// by ToleranceCheck (tolerance.hpp) under CompareOptions::policy: by default as-built, each
+// survey being a measured hole judged against its design (CompareOptions::designs).
 #pragma once
 
 #include "eou/for_each.hpp"
@@ -21,7 +22,8 @@ namespace eou {
 struct CompareOptions {
     double sigma = 2.0; // K
     HorizontalMetric metric = HorizontalMetric::SemiMajor;
-    TolerancePolicy policy = TolerancePolicy::Capability;
+    TolerancePolicy policy = TolerancePolicy::AsBuilt;
+    std::vector<DesignReference> designs; // empty (vertical below each head) or one per survey
     bool budget = false;
     WellParameters cli;  // command-line well parameters
     TimeBase time;
@@ -42,7 +44,8 @@ struct CompareRow {
 
 // One row. `model_name`/`survey_name` are labels for the row.
 CompareRow compare_one(const ToolModel& model, const Survey& survey,
-                       const std::vector<Tolerance>& tolerances, const CompareOptions& options);
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& options,
+                       const DesignReference& design = vertical_design());
 
 // Every model × survey, rows sorted best first (PASS before FAIL, then lower worst
 // utilisation, then input order). The model × survey pairs run through `for_each` (the library

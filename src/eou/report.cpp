@@ -185,7 +185,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         std::vector<ToleranceCheck> checks; // per model
         for (const auto &r : runs[s]) {
             sig.push_back(sigmas(r));
-            checks.emplace_back(in.tolerances, in.tolerance_rule);
+            checks.emplace_back(in.tolerances, in.tolerance_rule,
+                                in.designs.empty() ? vertical_design() : in.designs.at(s));
             for (const StationRow &row : r.rows)
                 checks.back().add(row);
         }
@@ -346,7 +347,9 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                        "verdict (" + policy + ")"},
                       trows,
                       ks + " values against the limits; policy: " +
-                          policy_description(in.tolerance_rule));
+                          policy_description(in.tolerance_rule,
+                                             in.designs.empty() ? vertical_design()
+                                                                : in.designs.at(s)));
         }
 
         // Error budget at TD.

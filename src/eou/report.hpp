@@ -2,7 +2,8 @@
 // one self-contained HTML file (inline SVG and CSS, no external references, A4 print rules) or
 // Markdown with SVG files beside it. Numbers come from run_well (run.hpp), the pipeline of
 // `eou run`; tolerances from ToleranceCheck (tolerance.hpp) under ReportInputs::tolerance_rule
-// (default capability, h on the K-sigma semi-major as `eou compare`'s default); the overlap
+// (default as-built against ReportInputs::designs, h on the K-sigma semi-major, as `eou compare`
+// and `eou batch`); the overlap
 // section from overlap.hpp. Units in the report: m, deg; sigmas K-scaled (K = sigma).
 #pragma once
 
@@ -42,7 +43,8 @@ struct ReportInputs {
     std::vector<ReportModel> models;
     std::vector<ReportSurvey> surveys;
     std::vector<Tolerance> tolerances;
-    ToleranceRule tolerance_rule; // default: capability, h on the semi-major axis
+    ToleranceRule tolerance_rule{TolerancePolicy::AsBuilt, HorizontalMetric::SemiMajor};
+    std::vector<DesignReference> designs; // empty (vertical below each head) or one per survey
     double sigma = 2.0;
     std::string sigma_text; // e.g. "2 (per-axis; 1-D 95.45 %, ...)"
     WellParameters cli;     // command-line well parameters

@@ -2,11 +2,13 @@
 #include "eou/tolerance.hpp"
 
 #include "eou/error.hpp"
+#include "eou/survey.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace eou {
@@ -40,6 +42,12 @@ bool leading_number(std::string_view s, double& value, std::string_view& rest) {
     if (r.ec != std::errc() || r.ptr != s.data() + i) return false;
     rest = s.substr(i);
     return true;
+}
+
+std::string g(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
 }
 
 } // namespace
@@ -120,9 +128,16 @@ std::string_view policy_name(TolerancePolicy p) {
 }
 
 std::string policy_description(const ToleranceRule& r) {
+    return policy_description(r, vertical_design());
+}
+
+std::string policy_description(const ToleranceRule& r, const DesignReference& d) {
     const bool axis = r.metric == HorizontalMetric::Axis;
+    const bool vertical = d.md.empty() && d.head_north == 0 && d.head_east == 0;
     if (r.policy == TolerancePolicy::AsBuilt)
-        return std::string("as-built (measured deviation from a vertical design plus K sigma): ") +
+        return std::string("as-built (measured deviation from ") +
+               (vertical ? std::string("a vertical design") : "the design (" + d.label + ")") +
+               " plus K sigma): " +
                (axis ? "h: max(|north| + K*sigma_n, |east| + K*sigma_e)" : "h: offset + K*horiz_major") +
                "; n/e: |offset| + K*sigma; tvd: K*sigma_v";
     return std::string("capability (K sigma of the instrument only; the measured deviation is not "
@@ -130,7 +145,75 @@ std::string policy_description(const ToleranceRule& r) {
            (axis ? "h: max(K*sigma_n, K*sigma_e)" : "h: K*horiz_major") + "; n, e, tvd: K*sigma";
 }
 
+DesignReference vertical_design(double head_north, double head_east) {
+    DesignReference d;
+    d.head_north = head_north;
+    d.head_east = head_east;
+    d.label = "vertical below the design head";
+    if (head_north != 0 || head_east != 0)
+        d.label += "; measured head at north " + g(head_north) + " m, east " + g(head_east) +
+                   " m from it";
+    return d;
+}
+
+DesignReference design_trajectory(const std::vector<double>& md, const std::vector<double>& inc,
+                                  const std::vector<double>& azi_true, std::string label,
+                                  double head_north, double head_east) {
+    if (md.empty()) throw InputError({label, 0, 0, ""}, "the design trajectory has no station");
+    DesignReference d = vertical_design(head_north, head_east);
+    d.md = md;
+    d.inc = inc;
+    d.azi = azi_true;
+    const Positions p = compute_positions(md, inc, azi_true, PositionMethod::MinimumCurvature);
+    d.north = p.north;
+    d.east = p.east;
+    d.label = "design trajectory " + label;
+    if (head_north != 0 || head_east != 0)
+        d.label += "; measured head at north " + g(head_north) + " m, east " +
+                   g(head_east) + " m from the design head";
+    return d;
+}
+
+void DesignReference::position_at(double m, double& n, double& e) const {
+    n = 0;
+    e = 0;
+    if (md.empty()) return;
+    // Station k-1 at or above m (the first station when m is above the design).
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(md.begin(), md.end(), m) - md.begin());
+    const std::size_t a = k == 0 ? 0 : k - 1;
+    const double s = m - md[a]; // along-hole distance from station a (< 0 above the design)
+    const double ta[3] = {std::sin(inc[a]) * std::cos(azi[a]), std::sin(inc[a]) * std::sin(azi[a]),
+                          std::cos(inc[a])};
+    if (k == 0 || k == md.size()) { // straight along station a's direction
+        n = north[a] + s * ta[0];
+        e = east[a] + s * ta[1];
+        return;
+    }
+    // Minimum curvature inside interval a -> k (docs/error-model.md §1.3): the direction turns
+    // uniformly with the arc; over the partial arc of length s, dogleg beta_s = beta * s / L.
+    const double len = md[k] - md[a];
+    const double beta = dogleg(inc[a], azi[a], inc[k], azi[k]);
+    const double tk[3] = {std::sin(inc[k]) * std::cos(azi[k]), std::sin(inc[k]) * std::sin(azi[k]),
+                          std::cos(inc[k])};
+    const double f = s / len, bs = beta * f;
+    double ts[3];
+    if (beta < 1e-9) {
+        for (int i = 0; i < 3; ++i) ts[i] = ta[i] + f * (tk[i] - ta[i]);
+    } else {
+        const double wa = std::sin(beta - bs) / std::sin(beta), wk = std::sin(bs) / std::sin(beta);
+        for (int i = 0; i < 3; ++i) ts[i] = wa * ta[i] + wk * tk[i];
+    }
+    const double rf = ratio_factor(bs);
+    n = north[a] + 0.5 * s * (ta[0] + ts[0]) * rf;
+    e = east[a] + 0.5 * s * (ta[1] + ts[1]) * rf;
+}
+
 double tolerance_value(const Tolerance& t, const ToleranceRule& rule, const StationRow& r) {
+    return tolerance_value(t, rule, r, r.north, r.east);
+}
+
+double tolerance_value(const Tolerance& t, const ToleranceRule& rule, const StationRow& r,
+                       double dn, double de) {
     const StationUncertainty& u = r.k_sigma;
     if (rule.policy == TolerancePolicy::Capability) {
         switch (t.axis) {
@@ -146,21 +229,27 @@ double tolerance_value(const Tolerance& t, const ToleranceRule& rule, const Stat
     switch (t.axis) {
     case ToleranceAxis::Horizontal:
         return rule.metric == HorizontalMetric::SemiMajor
-                   ? std::hypot(r.north, r.east) + u.horizontal.major
-                   : std::max(std::abs(r.north) + u.sigma_n, std::abs(r.east) + u.sigma_e);
-    case ToleranceAxis::North: return std::abs(r.north) + u.sigma_n;
-    case ToleranceAxis::East: return std::abs(r.east) + u.sigma_e;
+                   ? std::hypot(dn, de) + u.horizontal.major
+                   : std::max(std::abs(dn) + u.sigma_n, std::abs(de) + u.sigma_e);
+    case ToleranceAxis::North: return std::abs(dn) + u.sigma_n;
+    case ToleranceAxis::East: return std::abs(de) + u.sigma_e;
     case ToleranceAxis::Tvd: return u.sigma_v;
     }
     return 0.0;
 }
 
-ToleranceCheck::ToleranceCheck(std::vector<Tolerance> tolerances, ToleranceRule rule)
-    : tolerances_(std::move(tolerances)), rule_(rule), outcomes_(tolerances_.size()) {}
+ToleranceCheck::ToleranceCheck(std::vector<Tolerance> tolerances, ToleranceRule rule,
+                               DesignReference design)
+    : tolerances_(std::move(tolerances)), rule_(rule), design_(std::move(design)),
+      outcomes_(tolerances_.size()) {}
 
 void ToleranceCheck::add(const StationRow& r) {
+    double dn = 0, de = 0;
+    design_.position_at(r.md, dn, de);
+    dn = design_.head_north + r.north - dn;
+    de = design_.head_east + r.east - de;
     for (std::size_t i = 0; i < tolerances_.size(); ++i) {
-        const double v = tolerance_value(tolerances_[i], rule_, r);
+        const double v = tolerance_value(tolerances_[i], rule_, r, dn, de);
         const double u = utilisation(tolerances_[i], r.md, v);
         Outcome& o = outcomes_[i];
         if (!any_ || u > o.worst) {

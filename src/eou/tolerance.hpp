@@ -9,10 +9,13 @@
 //   capability -- can the instrument verify the limit? value = K·σ only:
 //       h: K·(horizontal semi-major) or, metric Axis, max(K·σ_N, K·σ_E); n: K·σ_N; e: K·σ_E;
 //       tvd: K·σ_V.
-//   as-built -- did the hole meet the limit? value = |offset from the design| + K·σ, the design
-//       being vertical below the tie-on (offset = the station's north/east position):
+//   as-built -- did the hole meet the limit? value = |deviation from the design| + K·σ:
 //       h: sqrt(N² + E²) + K·(semi-major) or, metric Axis, max(|N| + K·σ_N, |E| + K·σ_E);
 //       n: |N| + K·σ_N; e: |E| + K·σ_E; tvd: K·σ_V (no design TVD to deviate from).
+//       N, E: deviation (m) = head offset + station position (relative to the tie-on) - design
+//       position at the station's MD (DesignReference). Without a design trajectory the design
+//       runs vertically below the design head (design position 0, 0); without a head offset the
+//       measured head is on the design head. docs/cli.md "Tolerances" states the rules.
 #pragma once
 
 #include "eou/station_row.hpp"
@@ -58,14 +61,43 @@ struct ToleranceRule {
 std::string_view policy_name(TolerancePolicy p); // "capability", "as-built"
 // One line naming the policy and the value judged per axis, for output headers and reports.
 std::string policy_description(const ToleranceRule& rule);
+struct DesignReference;
+// The same, naming the design the as-built deviation is measured from.
+std::string policy_description(const ToleranceRule& rule, const DesignReference& design);
+
+// The design an as-built hole is judged against. Positions in m, north/east, relative to the
+// design head; a design trajectory is interpolated by minimum curvature between its stations
+// and continued straight along its last station's direction below its last MD.
+struct DesignReference {
+    double head_north = 0, head_east = 0; // measured head minus design head, m
+    std::vector<double> md, inc, azi;     // design stations (m, rad, true azimuth); empty: vertical
+    std::vector<double> north, east;      // design positions at those stations, m
+    std::string label;                    // e.g. "vertical below the head", for headers
+
+    // Design north/east at measured depth md_m (m), relative to the design head.
+    void position_at(double md_m, double& north, double& east) const;
+};
+
+// A vertical design below a head offset (north, east in m) from the measured head.
+DesignReference vertical_design(double head_north = 0, double head_east = 0);
+// A design trajectory from a design survey (plan): md, inc and true azimuths (rad), positions by
+// minimum curvature from its first station. Throws InputError when it has < 1 station.
+DesignReference design_trajectory(const std::vector<double>& md, const std::vector<double>& inc,
+                                  const std::vector<double>& azi_true, std::string label,
+                                  double head_north = 0, double head_east = 0);
 
 // The value (m) judged against `t` at station `r` (its k_sigma holds the K-scaled sigmas).
+// `dev_north`, `dev_east`: the as-built deviation (m); the overload without them uses the
+// station's position (a vertical design below the measured head).
+double tolerance_value(const Tolerance& t, const ToleranceRule& rule, const StationRow& r,
+                       double dev_north, double dev_east);
 double tolerance_value(const Tolerance& t, const ToleranceRule& rule, const StationRow& r);
 
 // Every tolerance judged at every station of a run, stations added in order.
 class ToleranceCheck {
 public:
-    ToleranceCheck(std::vector<Tolerance> tolerances, ToleranceRule rule);
+    ToleranceCheck(std::vector<Tolerance> tolerances, ToleranceRule rule,
+                   DesignReference design = vertical_design());
 
     void add(const StationRow& r);
 
@@ -78,6 +110,7 @@ public:
     };
     const std::vector<Tolerance>& tolerances() const { return tolerances_; }
     const ToleranceRule& rule() const { return rule_; }
+    const DesignReference& design() const { return design_; }
     const std::vector<Outcome>& outcomes() const { return outcomes_; } // one per tolerance
 
     // The tolerance with the largest worst utilisation (the first on ties); npos without any.
@@ -90,6 +123,7 @@ public:
 private:
     std::vector<Tolerance> tolerances_;
     ToleranceRule rule_;
+    DesignReference design_;
     std::vector<Outcome> outcomes_;
     bool any_ = false;
 };

@@ -316,3 +316,24 @@ cases:
     stdin: "md,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT\n0,0,0,1,1,1,1\n"
     exit: 2
     stderr_contains: ["--qc 'b=300mT': expected the field limit in nT or uT"]
+  # --- tolerance policy (docs/cli.md "Tolerances"): a measured hole is judged as built ---
+  - name: compare-as-built-default-fails-leaning-column
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75"]
+    exit: 1
+    stdout_contains: ["# tolerance policy: as-built (measured deviation from a vertical design plus K sigma)", ",verdict,policy\n", ",h=1:75,1,FAIL,as-built\n"]
+  - name: compare-capability-passes-leaning-column
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --policy, capability]
+    exit: 0
+    stdout_contains: ["# tolerance policy: capability (K sigma of the instrument only", ",PASS,capability\n"]
+  - name: compare-design-trajectory-is-named
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --design, tests/data/tolerance/column-1in56.csv]
+    exit: 0
+    stdout_contains: ["as-built (measured deviation from the design (design trajectory tests/data/tolerance/column-1in56.csv)", ",PASS,as-built\n"]
+  - name: compare-design-count-mismatch
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/vertical-20m.csv, -s, tests/data/tolerance/vertical-20m.csv, -t, "h=1:75", --design, tests/data/tolerance/vertical-20m.csv, --design, tests/data/tolerance/vertical-20m.csv]
+    exit: 2
+    stderr_contains: ["--design is given 2 times for 3 surveys; give it once (for every survey) or once per --survey"]
+  - name: overlap-judges-columns-as-built
+    args: [overlap, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/column-1in56.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=1:75"]
+    exit: 1
+    stdout_contains: ["# column 1 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# pair 1-2: PASS"]

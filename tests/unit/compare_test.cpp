@@ -24,7 +24,8 @@ TEST(Compare, RowEqualsEouRun) {
     const std::string model = source_path("models/stim300.yaml"), sv = source_path("surveys/thesis-wellbore-2.csv");
     const auto run = eou::test::run_cli({"run", "--model", model, "--survey", sv, "--sigma", "2"});
     ASSERT_EQ(run.exit_code, 0) << run.err;
-    const auto cmp = eou::test::run_cli({"compare", "--model", model, "--survey", sv, "--tolerance", "h=5cm"});
+    const auto cmp = eou::test::run_cli({"compare", "--model", model, "--survey", sv, "--tolerance", "h=5cm",
+                                       "--policy", "capability"});
     ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
     auto last_data_line = [](const std::string& text) {
         std::istringstream is(text);
@@ -56,6 +57,7 @@ TEST(Compare, VerdictAtBelowAboveLimit) {
     const auto m = eou::io::load_ipm_yaml_file(source_path("models/vn-100t.yaml"));
     const auto s = survey("surveys/thesis-wellbore-1.csv");
     eou::CompareOptions o;
+    o.policy = eou::TolerancePolicy::Capability; // K sigma at the limit (as-built adds the offset)
     const auto base = eou::compare_one(m, s, {eou::parse_tolerance("h=100m")}, o);
     // The horizontal semi-major grows with depth here, so the worst station is TD.
     const double h = base.horiz;

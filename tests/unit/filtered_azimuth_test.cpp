@@ -75,7 +75,8 @@ TEST(FilteredAzimuth, CompareAddsFilteredRow) {
     eou::test::write_file(dir + "/m.yaml", kModel);
     eou::test::write_file(dir + "/s.csv", "md,inc,azi\n0,0,0\n10,90,0\n20,90,0\n");
     const auto r = eou::test::run_cli({"compare", "--model", dir + "/m.yaml", "--survey", dir + "/s.csv",
-                                       "--tolerance", "h=1m", "--filtered-azimuth", "0.25deg"});
+                                       "--tolerance", "h=1m", "--filtered-azimuth", "0.25deg",
+                                       "--policy", "capability"});
     // The raw 5-degree drift fails 1 m at 2 sigma (lateral ~ 2 x 5 deg x 20 m); the filtered
     // 0.25-degree random term passes: exit 1, filtered row first (best first).
     EXPECT_EQ(r.exit_code, 1) << r.err;

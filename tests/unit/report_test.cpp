@@ -92,6 +92,8 @@ std::vector<std::string> example_args(const std::string &out) {
             source_path("surveys/thesis-wellbore-1.csv"),
             "--tolerance",
             "h=10cm",
+            "--policy", // the golden report judges the instrument (the default is as-built)
+            "capability",
             "--date",
             "2026-01-01",
             "--output",
