@@ -21,6 +21,7 @@
 #include <iostream>
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,8 @@ constexpr const char* kDefaultModel = "models/rst-inclinometer-probe.yaml";
 struct BatchCliOptions {
     std::vector<std::string> inputs, tolerances;
     std::string model, out_dir = ".", format = "csv", input_format, fuse = "inverse-variance",
-                       probe_units = "sin", method = "min-curvature";
+                       probe_units = "sin", method = "min-curvature", reading_depth = "top-wheel";
+    std::optional<double> wheel_base;
     double sigma = 2.0, outlier_sigma = 2.0, a_axis_azimuth = 0.0, probe_constant = 25000.0, checksum_limit = 3.0;
     unsigned jobs = 0;
     WellOptions well;
@@ -62,6 +64,10 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     bo.read.probe_constant = o.probe_constant;
     bo.read.probe_units = o.probe_units == "deg" ? io::ProbeUnits::Degrees : io::ProbeUnits::SinG;
     bo.read.checksum_limit = o.checksum_limit;
+    if (o.wheel_base && !(*o.wheel_base > 0)) throw Error("--wheel-base must be > 0 (m)");
+    bo.read.wheel_base = o.wheel_base;
+    bo.read.reading_depth = o.reading_depth == "bottom-wheel" ? io::ReadingDepth::BottomWheel
+                                                               : io::ReadingDepth::TopWheel;
     bo.fuse = *parse_fuse_scheme(o.fuse);
     if (!(o.outlier_sigma > 0)) throw Error("--outlier-sigma must be > 0");
     bo.outlier_k = o.outlier_sigma;
@@ -124,6 +130,8 @@ void add_batch_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--a-axis-azimuth", o->a_axis_azimuth, "Azimuth of the probe A+ axis, degrees clockwise from north")->capture_default_str();
     cmd->add_option("--probe-constant", o->probe_constant, "a0a180: reading = G*sin(tilt); G")->capture_default_str();
     cmd->add_option("--probe-units", o->probe_units, "a0a180 readings: sin (G*sin tilt) or deg")->check(CLI::IsMember({"sin", "deg"}))->capture_default_str();
+    cmd->add_option("--wheel-base", o->wheel_base, "a0a180: probe wheel base L in m, the length of one reading's interval (default: the smallest depth spacing of the log)");
+    cmd->add_option("--reading-depth", o->reading_depth, "a0a180: the depth of a reading is that of the probe's top-wheel (interval hangs below it) or bottom-wheel (interval above it); docs/inclinometer.md")->check(CLI::IsMember({"top-wheel", "bottom-wheel"}))->capture_default_str();
     cmd->add_option("--checksum-limit", o->checksum_limit, "a0a180: flag readings whose checksum deviates more than this many sigma")->capture_default_str();
     cmd->add_option("--fuse", o->fuse, "Repeat logs of one hole: inverse-variance (Eqs. 3.39-3.40), equal, linear, quadratic or cubic (Table 4.30)")->check(CLI::IsMember({"inverse-variance", "equal", "linear", "quadratic", "cubic"}))->capture_default_str();
     cmd->add_option("--outlier-sigma", o->outlier_sigma, "Repeat logs: report readings beyond K sigma of the other logs (thesis 3.6.2: 2; with pure noise 2 flags ~9 % of readings)")->capture_default_str();

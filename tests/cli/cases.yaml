@@ -337,3 +337,20 @@ cases:
     args: [overlap, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/column-1in56.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=1:75"]
     exit: 1
     stdout_contains: ["# column 1 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# pair 1-2: PASS"]
+  # --- inclinometer logs (docs/inclinometer.md): N readings are N intervals ---
+  - name: batch-a0a180-and-displacement-agree
+    args: [batch, tests/data/inclinometer-forms, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    stdout_contains: ["eou batch: 2 holes from 2 files"]
+    file_contains:
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nHA,tests/data/inclinometer-forms/hole-a0a180.csv,a0a180,,5,11,0.0675,-0.022,0.0709947,0.000760769,70.4278,",
+                   "\nHD,tests/data/inclinometer-forms/hole-displacement.csv,displacement,,5,11,0.0675,-0.022,0.0709947,0.000760769,70.4278,"]
+      - file: "{tmp}/out/HA.csv"
+        contains: ["\n0.5,", "\n5.5,"]
+  - name: batch-a0a180-bottom-wheel
+    args: [batch, tests/data/inclinometer-forms/hole-a0a180.csv, --reading-depth, bottom-wheel, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/out/HA.csv"
+        contains: ["\n0,", "\n5,"]

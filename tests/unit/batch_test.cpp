@@ -87,10 +87,22 @@ TEST(Batch, HoleTableEqualsEouRunOnTheConvertedSurvey) {
         const int rc = r.column(b.columns[bc]);
         ASSERT_GE(rc, 0) << b.columns[bc];
         const auto c = static_cast<std::size_t>(rc);
+        // axis_2 and axis_3 of a near-vertical station are a nearly degenerate pair: the 10-digit
+        // inc/azi of the converted survey split it by ~sqrt(rounding). Their sum of squares
+        // (trace minus the first eigenvalue) is smooth and is compared below instead.
+        if (b.columns[bc] == "axis_2" || b.columns[bc] == "axis_3") continue;
         for (std::size_t i = 0; i < r.rows.size(); ++i) {
             const double x = std::stod(r.rows[i][c]), y = std::stod(b.rows[i][bc]);
-            const double rel = b.columns[bc] == "axis_2" || b.columns[bc] == "axis_3" ? 1e-5 : 1e-8;
-            EXPECT_NEAR(x, y, 1e-12 + rel * std::abs(x)) << b.columns[bc] << " row " << i;
+            EXPECT_NEAR(x, y, 1e-12 + 1e-8 * std::abs(x)) << b.columns[bc] << " row " << i;
+        }
+    }
+    {
+        const auto r2 = static_cast<std::size_t>(r.column("axis_2")), r3 = static_cast<std::size_t>(r.column("axis_3"));
+        const auto b2c = static_cast<std::size_t>(b.column("axis_2")), b3c = static_cast<std::size_t>(b.column("axis_3"));
+        for (std::size_t i = 0; i < r.rows.size(); ++i) {
+            const double x = std::pow(std::stod(r.rows[i][r2]), 2) + std::pow(std::stod(r.rows[i][r3]), 2);
+            const double y = std::pow(std::stod(b.rows[i][b2c]), 2) + std::pow(std::stod(b.rows[i][b3c]), 2);
+            EXPECT_NEAR(x, y, 1e-20 + 1e-8 * x) << "axis_2^2 + axis_3^2 row " << i;
         }
     }
     const std::string out2 = temp_dir();

@@ -1,5 +1,6 @@
 // Golden CLI cases of tests/cli/cases.yaml (style.md: the README example is itself a golden
-// test). Each case runs the built binary from the repository root.
+// test). Each case runs the built binary from the repository root; "{tmp}" in args and
+// file_contains names a fresh directory of the case.
 #include "test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -30,8 +31,15 @@ class CliGolden : public ::testing::TestWithParam<CliCase> {};
 
 TEST_P(CliGolden, Case) {
     const CliCase& c = GetParam();
+    // "{tmp}" in an argument or a file name is a fresh directory of this case (for commands
+    // that write files, e.g. batch --out-dir {tmp}/out); file_contains checks those files.
+    const std::string tmp = temp_dir();
+    auto expand = [&tmp](std::string s) {
+        for (std::size_t p; (p = s.find("{tmp}")) != std::string::npos;) s.replace(p, 5, tmp);
+        return s;
+    };
     std::vector<std::string> args;
-    for (const auto& a : c.node["args"]) args.push_back(a.as<std::string>());
+    for (const auto& a : c.node["args"]) args.push_back(expand(a.as<std::string>()));
     const std::string in = c.node["stdin"] ? c.node["stdin"].as<std::string>() : "";
     const CliResult r = run_cli(args, in);
     const std::string where = "tests/cli/cases.yaml:" + std::to_string(c.line) + " (" + c.name + ")";
@@ -45,6 +53,15 @@ TEST_P(CliGolden, Case) {
             EXPECT_NE(r.out.find(s.as<std::string>()), std::string::npos)
                 << where << ": stdout lacks \"" << s.as<std::string>() << "\"";
     if (c.node["stdout_empty"] && c.node["stdout_empty"].as<bool>()) EXPECT_EQ(r.out, "") << where;
+    if (c.node["file_contains"])
+        for (const auto& f : c.node["file_contains"]) {
+            const std::string path = expand(f["file"].as<std::string>());
+            const std::string text = std::filesystem::exists(path) ? read_file(path) : "";
+            EXPECT_TRUE(std::filesystem::exists(path)) << where << ": no file " << path;
+            for (const auto& x : f["contains"])
+                EXPECT_NE(text.find(x.as<std::string>()), std::string::npos)
+                    << where << ": " << path << " lacks \"" << x.as<std::string>() << "\"\n" << text;
+        }
     if (c.node["golden_stdout"]) {
         const std::string path = source_path(c.node["golden_stdout"].as<std::string>());
         EXPECT_EQ(r.out, read_file(path)) << where << ": stdout differs from " << path

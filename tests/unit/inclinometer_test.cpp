@@ -140,10 +140,15 @@ TEST(InclinometerReader, A0A180HandValues) {
     // G = 25000: sin θ = (A0 - A180) / 2G.
     const double sin_expect[] = {420.0 / 50000, 0.04, 0.04, 0.04, 0.04, 0.0, std::hypot(0.02, 0.02)};
     const double azi_expect[] = {0, 0, 90, 180, 270, 0, 315};
-    ASSERT_EQ(log.survey.size(), 7u);
+    // 7 readings are 7 intervals of the wheel base (0.5 m, the spacing), hanging below the
+    // reading depths (top wheels): 8 stations 0.5 .. 4.0 m; interval k + 1 is reading k.
+    ASSERT_EQ(log.survey.size(), 8u);
+    EXPECT_DOUBLE_EQ(log.survey.md.front(), 0.5);
+    EXPECT_DOUBLE_EQ(log.survey.md.back(), 4.0);
     for (std::size_t k = 0; k < 7; ++k) {
-        EXPECT_NEAR(std::sin(log.survey.inc[k]), sin_expect[k], kTol) << "reading " << k;
-        EXPECT_NEAR(log.survey.azi[k], azi_expect[k] * kDeg, 1e-12) << "reading " << k;
+        EXPECT_NEAR(std::sin(log.interval_inc[k + 1]), sin_expect[k], kTol) << "reading " << k;
+        if (sin_expect[k] > 0)
+            EXPECT_NEAR(log.interval_azi[k + 1], azi_expect[k] * kDeg, 1e-12) << "reading " << k;
     }
     // Every checksum is 20: mean 20, σ 0, nothing flagged.
     EXPECT_DOUBLE_EQ(log.checksum_a.mean, 20.0);
@@ -157,9 +162,10 @@ TEST(InclinometerReader, A0A180DegreesAndBottomUpOrder) {
     LogReadOptions o;
     o.probe_units = eou::io::ProbeUnits::Degrees;
     const InclinometerLog log = read_inclinometer_log(in, "x.csv", o);
-    ASSERT_EQ(log.survey.size(), 2u);
+    ASSERT_EQ(log.survey.size(), 3u) << "2 readings, 2 intervals";
     EXPECT_DOUBLE_EQ(log.survey.md[0], 0.5) << "sorted top-down";
-    EXPECT_NEAR(log.survey.inc[0], 1.0 * kDeg, kTol) << "(1.5 - -0.5)/2 = 1 deg";
+    EXPECT_DOUBLE_EQ(log.survey.md[2], 1.5);
+    EXPECT_NEAR(log.interval_inc[1], 1.0 * kDeg, kTol) << "(1.5 - -0.5)/2 = 1 deg";
     EXPECT_EQ(log.survey.line[0], 4);
 }
 
@@ -183,11 +189,71 @@ TEST(InclinometerReader, ChecksumStatisticsAndFlaggedOutlier) {
     for (double x : c) ss += (x - 21.05) * (x - 21.05);
     EXPECT_NEAR(log.checksum_a.sigma, std::sqrt(ss / 39), 1e-12);
     EXPECT_EQ(log.flagged, 1u);
-    EXPECT_EQ(log.flags[10], "checksum-A");
-    EXPECT_EQ(log.survey.size(), 40u) << "flagged readings are kept";
-    EXPECT_NEAR(std::sin(log.survey.inc[10]), 0.02, kTol) << "the checksum does not enter the tilt";
+    EXPECT_EQ(log.flags[11], "checksum-A") << "the station at the foot of reading 10's interval";
+    EXPECT_EQ(log.survey.size(), 41u) << "flagged readings are kept (40 intervals)";
+    EXPECT_NEAR(std::sin(log.interval_inc[11]), 0.02, kTol) << "the checksum does not enter the tilt";
     EXPECT_EQ(log.warnings.size(), 1u);
     EXPECT_NE(log.warnings[0].find("c.csv:13"), std::string::npos) << log.warnings[0];
+}
+
+// The same hole as N = 50 A0/A180 readings (0.5 .. 25 m, wheel base 0.5 m, depth at the top
+// wheels) and as the cumulative displacement at the 51 depths 0.5 .. 25.5 m that those
+// intervals give (A: L (A0 - A180) / 2G summed, in mm; G = 25000, L = 0.5 m: ta = 0.02 mm).
+// Both give the same survey: 51 stations, depth 25 m, the same toe. With the depth at the bottom
+// wheels the same readings cover 0 .. 25 m.
+TEST(InclinometerReader, A0A180AndDisplacementOfTheSameHoleAgree) {
+    std::ostringstream a, d;
+    a << "# hole: H\ndepth,A0,A180,B0,B180\n";
+    d << "# hole: H\ndepth,A_mm,B_mm\n0.5,0,0\n";
+    long ca = 0, cb = 0; // cumulative, units of 0.02 mm
+    for (int k = 1; k <= 50; ++k) {
+        const int ta = 100 + 7 * (k % 5), tb = -40 + 3 * (k % 7); // A0 - A180 = 2 ta etc.
+        a << 0.5 * k << ',' << 10 + ta << ',' << 10 - ta << ',' << 5 + tb << ',' << 5 - tb << '\n';
+        ca += ta;
+        cb += tb;
+        d << 0.5 * (k + 1) << ',' << ca / 50.0 << ',' << cb / 50.0 << '\n';
+    }
+    std::istringstream ia(a.str()), id(d.str());
+    const InclinometerLog la = read_inclinometer_log(ia, "a.csv"), ld = read_inclinometer_log(id, "d.csv");
+    ASSERT_EQ(la.survey.size(), 51u);
+    ASSERT_EQ(ld.survey.size(), 51u);
+    EXPECT_DOUBLE_EQ(la.survey.md.back() - la.survey.md.front(), 25.0);
+    for (std::size_t k = 0; k < 51; ++k) {
+        EXPECT_DOUBLE_EQ(la.survey.md[k], ld.survey.md[k]) << k;
+        EXPECT_NEAR(la.survey.inc[k], ld.survey.inc[k], 1e-15) << k;
+        EXPECT_NEAR(la.survey.azi[k], ld.survey.azi[k], 1e-12) << k;
+        EXPECT_NEAR(la.logged_north[k], ld.logged_north[k], 1e-15) << k;
+        EXPECT_NEAR(la.logged_east[k], ld.logged_east[k], 1e-15) << k;
+    }
+    LogReadOptions bottom;
+    bottom.reading_depth = eou::io::ReadingDepth::BottomWheel;
+    std::istringstream ib(a.str());
+    const InclinometerLog lb = read_inclinometer_log(ib, "a.csv", bottom);
+    EXPECT_DOUBLE_EQ(lb.survey.md.front(), 0.0);
+    EXPECT_DOUBLE_EQ(lb.survey.md.back(), 25.0);
+    for (std::size_t k = 0; k < 51; ++k) EXPECT_EQ(lb.survey.inc[k], la.survey.inc[k]) << k;
+}
+
+// A missing reading leaves a gap, bridged along the tilt above (warned, flagged "gap");
+// readings closer than the wheel base would overlap (error naming the line).
+TEST(InclinometerReader, A0A180GapAndOverlap) {
+    std::istringstream gap("depth,A0,A180,B0,B180\n0.5,100,-100,0,0\n1.0,100,-100,0,0\n2.0,100,-100,0,0\n");
+    const InclinometerLog g = read_inclinometer_log(gap, "g.csv");
+    ASSERT_EQ(g.survey.size(), 5u);
+    EXPECT_DOUBLE_EQ(g.survey.md.back(), 2.5);
+    EXPECT_EQ(g.flags[3], "gap");
+    ASSERT_EQ(g.warnings.size(), 1u);
+    EXPECT_NE(g.warnings[0].find("g.csv:4: 0.5 m between"), std::string::npos) << g.warnings[0];
+    LogReadOptions o;
+    o.wheel_base = 0.6;
+    std::istringstream over("depth,A0,A180,B0,B180\n0.5,100,-100,0,0\n1.0,100,-100,0,0\n");
+    try {
+        read_inclinometer_log(over, "o.csv", o);
+        FAIL() << "overlap accepted";
+    } catch (const eou::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("o.csv:3"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("less than the wheel base 0.6 m"), std::string::npos) << e.what();
+    }
 }
 
 TEST(InclinometerReader, SurveyFormatDelegatesToSurveyCsv) {

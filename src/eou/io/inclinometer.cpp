@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -266,6 +267,48 @@ std::string fmt(double v) {
     return o.str();
 }
 
+// Stations of a cumulative-displacement profile: depth (m, ascending), da/db the displacement
+// along A and B (m) at each depth, any common reference (only differences enter). Interval k
+// (depth k-1 -> k) has the direction vector v_k = (da_k - da_{k-1}, db_k - db_{k-1}) / L_k; a
+// station takes the mean of its two adjacent intervals (the end stations their only one).
+// Fills the survey, interval_inc/azi and logged_north/east of `log`; errors are collected.
+void stations_from_displacement(const std::vector<double>& depth, const std::vector<double>& da,
+                                const std::vector<double>& db, const std::vector<int>& line,
+                                double a_az, const std::string& name, InclinometerLog& log,
+                                std::vector<InputError>& errors) {
+    const std::size_t n = depth.size();
+    std::vector<double> va(n, 0.0), vb(n, 0.0);
+    for (std::size_t k = 1; k < n && errors.size() < kMaxErrors; ++k) {
+        const double L = depth[k] - depth[k - 1];
+        va[k] = (da[k] - da[k - 1]) / L;
+        vb[k] = (db[k] - db[k - 1]) / L;
+        if (std::hypot(va[k], vb[k]) > 1.0)
+            errors.emplace_back(SourceLocation{name, line[k], 0, ""},
+                                "displacement change " + fmt(std::hypot(va[k], vb[k]) * L) +
+                                    " m exceeds the interval length " + fmt(L) + " m");
+    }
+    if (!errors.empty()) return;
+    Survey& s = log.survey;
+    log.interval_inc.assign(n, 0.0);
+    log.interval_azi.assign(n, 0.0);
+    for (std::size_t k = 1; k < n; ++k)
+        direction(va[k], vb[k], a_az, log.interval_inc[k], log.interval_azi[k]);
+    for (std::size_t k = 0; k < n; ++k) {
+        double sa, sb;
+        if (k == 0) sa = va[1], sb = vb[1];
+        else if (k == n - 1) sa = va[k], sb = vb[k];
+        else sa = 0.5 * (va[k] + va[k + 1]), sb = 0.5 * (vb[k] + vb[k + 1]);
+        double inc, azi;
+        direction(sa, sb, a_az, inc, azi);
+        s.md.push_back(depth[k]);
+        s.inc.push_back(inc);
+        s.azi.push_back(azi);
+        s.line.push_back(line[k]);
+        log.logged_north.push_back(da[k] * std::cos(a_az) - db[k] * std::sin(a_az));
+        log.logged_east.push_back(da[k] * std::sin(a_az) + db[k] * std::cos(a_az));
+    }
+}
+
 } // namespace
 
 std::string log_format_name(LogFormat f) {
@@ -343,38 +386,17 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
         if (errors.empty() && rows.size() < 2)
             errors.emplace_back(SourceLocation{name, h.header_line, 0, ""},
                                 "a displacement log needs at least 2 depths; found " + std::to_string(rows.size()));
-        const std::size_t n = rows.size();
-        // Interval vectors v_k = (ΔdA, ΔdB)/L_k (sin components), k = 1..n-1.
-        std::vector<double> va(n, 0.0), vb(n, 0.0);
-        for (std::size_t k = 1; k < n && errors.size() < kMaxErrors; ++k) {
-            const double L = (rows[k].v[0] - rows[k - 1].v[0]) * dfac;
-            va[k] = (rows[k].v[1] - rows[k - 1].v[1]) * fa / L;
-            vb[k] = (rows[k].v[2] - rows[k - 1].v[2]) * fb / L;
-            if (std::hypot(va[k], vb[k]) > 1.0)
-                errors.emplace_back(SourceLocation{name, rows[k].line, 0, ""},
-                                    "displacement change " + fmt(std::hypot(va[k], vb[k]) * L) +
-                                        " m exceeds the interval length " + fmt(L) + " m");
+        std::vector<double> depth, da, db;
+        std::vector<int> line;
+        for (const Row& r : rows) {
+            depth.push_back(r.v[0] * dfac);
+            da.push_back(r.v[1] * fa);
+            db.push_back(r.v[2] * fb);
+            line.push_back(r.line);
         }
+        stations_from_displacement(depth, da, db, line, o.a_axis_azimuth, name, log, errors);
         throw_if(errors);
-        log.interval_inc.assign(n, 0.0);
-        log.interval_azi.assign(n, 0.0);
-        for (std::size_t k = 1; k < n; ++k) direction(va[k], vb[k], o.a_axis_azimuth, log.interval_inc[k], log.interval_azi[k]);
-        for (std::size_t k = 0; k < n; ++k) {
-            double sa, sb;
-            if (k == 0) sa = va[1], sb = vb[1];
-            else if (k == n - 1) sa = va[k], sb = vb[k];
-            else sa = 0.5 * (va[k] + va[k + 1]), sb = 0.5 * (vb[k] + vb[k + 1]);
-            double inc, azi;
-            direction(sa, sb, o.a_axis_azimuth, inc, azi);
-            s.md.push_back(rows[k].v[0] * dfac);
-            s.inc.push_back(inc);
-            s.azi.push_back(azi);
-            s.line.push_back(rows[k].line);
-            const double da = rows[k].v[1] * fa, db = rows[k].v[2] * fb;
-            log.logged_north.push_back(da * std::cos(o.a_axis_azimuth) - db * std::sin(o.a_axis_azimuth));
-            log.logged_east.push_back(da * std::sin(o.a_axis_azimuth) + db * std::cos(o.a_axis_azimuth));
-        }
-        log.flags.assign(n, "");
+        log.flags.assign(log.survey.size(), "");
         return log;
     }
 
@@ -436,13 +458,65 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                    (fa ? "A0+A180 = " + fmt(v[1] + v[2]) : "B0+B180 = " + fmt(v[3] + v[4])) +
                                    " deviates more than " + fmt(o.checksum_limit) + " sigma from the log mean; reading kept and flagged");
         }
-        double inc, azi;
-        direction(sa[k], sb[k], o.a_axis_azimuth, inc, azi);
-        s.md.push_back(v[0] * dfac);
-        s.inc.push_back(inc);
-        s.azi.push_back(azi);
-        s.line.push_back(rows[k].line);
     }
+    // Each reading is one probe interval of length L (the wheel base): with the depth at the top
+    // wheels (the cable-mark convention) reading k covers [d_k, d_k + L], with the depth at the
+    // bottom wheels [d_k - L, d_k]. The profile is accumulated from the top of the first
+    // interval (0 there) and desurveyed exactly as a displacement log of the same depths.
+    double L = 0;
+    if (o.wheel_base) {
+        L = *o.wheel_base;
+    } else if (n >= 2) {
+        L = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 1; k < n; ++k) L = std::min(L, (rows[k].v[0] - rows[k - 1].v[0]) * dfac);
+    } else {
+        throw InputError({name, rows.front().line, 0, ""},
+                         "one reading: the interval length is unknown; give --wheel-base (e.g. 0.5)");
+    }
+    if (!(L > 0) || !std::isfinite(L)) throw Error("--wheel-base must be > 0");
+    const double tol = 1e-6 * L;
+    const bool top = o.reading_depth == ReadingDepth::TopWheel;
+    std::vector<double> depth, da, db;
+    std::vector<int> line;
+    std::vector<std::string> flags;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double start = rows[k].v[0] * dfac - (top ? 0.0 : L);
+        if (k == 0) {
+            depth.push_back(start);
+            da.push_back(0.0);
+            db.push_back(0.0);
+            line.push_back(rows[k].line);
+            flags.emplace_back();
+        } else if (start < depth.back() - tol) {
+            if (errors.size() < kMaxErrors)
+                errors.emplace_back(SourceLocation{name, rows[k].line, 0, "depth"},
+                                    "reading " + fmt(rows[k].v[0]) + " is " +
+                                        fmt((rows[k].v[0] - rows[k - 1].v[0]) * dfac) +
+                                        " m below the previous one, less than the wheel base " +
+                                        fmt(L) + " m: the probe intervals would overlap");
+            continue;
+        } else if (start > depth.back() + tol) {
+            // A missing reading: the gap is bridged along the tilt of the reading above it.
+            const double gap = start - depth.back();
+            depth.push_back(start);
+            da.push_back(da.back() + gap * sa[k - 1]);
+            db.push_back(db.back() + gap * sb[k - 1]);
+            line.push_back(rows[k].line);
+            flags.emplace_back("gap");
+            log.warnings.push_back(format_location({name, rows[k].line, 0, ""}) + ": " + fmt(gap) +
+                                   " m between this reading's interval and the one above "
+                                   "(wheel base " + fmt(L) + " m); bridged along the tilt above");
+        }
+        depth.push_back(depth.back() + L);
+        da.push_back(da.back() + L * sa[k]);
+        db.push_back(db.back() + L * sb[k]);
+        line.push_back(rows[k].line);
+        flags.push_back(log.flags[k]);
+    }
+    throw_if(errors);
+    stations_from_displacement(depth, da, db, line, o.a_axis_azimuth, name, log, errors);
+    throw_if(errors);
+    log.flags = std::move(flags);
     return log;
 }
 

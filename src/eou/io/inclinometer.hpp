@@ -12,6 +12,12 @@
 //             Thesis Tables 4.1/4.2 apply Eq. 4.1 to the cumulative values; eou does not.
 //   a0a180:   reading = G·sinθ (+ bias) in probe units, G = probe constant (or degrees);
 //             tilt sinθ = (A0 - A180) / (2G); checksum c = A0 + A180 = 2·bias.
+//             Each of the N readings is one probe interval of length L (the wheel base): reading
+//             k at depth d_k covers [d_k, d_k + L] (depth at the top wheels, the default) or
+//             [d_k - L, d_k] (bottom wheels). The N intervals give the cumulative displacement
+//             at N + 1 depths, 0 at the top of the first interval, d += L·sinθ_A, L·sinθ_B, and
+//             the stations are those of that displacement log (below): an a0a180 log and the
+//             displacement log of the same hole give the same survey. docs/inclinometer.md.
 // Station directions of a displacement log: the horizontal direction vector s = sinI·(cosA,
 // sinA) of station k is the mean of the two adjacent interval vectors (the end stations take
 // their only interval). Desurveyed by balanced tangential this returns the logged displacement
@@ -35,6 +41,9 @@ std::string log_format_name(LogFormat f);           // "survey", "displacement",
 std::optional<LogFormat> parse_log_format(const std::string& s);
 
 enum class ProbeUnits { SinG, Degrees };
+// Which probe wheels an a0a180 reading's depth refers to (the interval hangs below the top
+// wheels, above the bottom wheels). docs/inclinometer.md.
+enum class ReadingDepth { TopWheel, BottomWheel };
 
 struct LogReadOptions {
     std::optional<LogFormat> format;  // --input-format (otherwise detected from the header row)
@@ -42,6 +51,8 @@ struct LogReadOptions {
     double probe_constant = 25000.0;  // G: reading = G·sinθ (metric probes)
     ProbeUnits probe_units = ProbeUnits::SinG;
     double checksum_limit = 3.0;      // flag |c - mean| > limit·σ
+    std::optional<double> wheel_base; // a0a180: interval length L (m); default: the smallest spacing
+    ReadingDepth reading_depth = ReadingDepth::TopWheel;
 };
 
 struct ChecksumStats {
