@@ -165,6 +165,20 @@ inline std::string no_time_message(const ErrorTerm& t) {
            "parameters.gyro.running_speed in the model";
 }
 
+// A well parameter no layer gives (what == nullptr: the gyro time source), with the first term
+// that needs it.
+struct MissingParameter {
+    const char *what = nullptr, *flag = nullptr, *key = nullptr;
+    const ErrorTerm* term = nullptr;
+};
+
+inline void note_missing(std::vector<MissingParameter>& m, const ErrorTerm& t, const char* what,
+                         const char* flag, const char* key) {
+    for (const MissingParameter& x : m)
+        if ((x.what == nullptr) == (what == nullptr) && (!what || std::string(x.what) == what)) return;
+    m.push_back({what, flag, key, &t});
+}
+
 inline std::string missing_parameter_message(const ErrorTerm& t, const char* what, const char* flag,
                                       const char* key) {
     return format_location(t.where) + (t.where.file.empty() ? "" : ": ") + "term " + t.code +
@@ -173,6 +187,38 @@ inline std::string missing_parameter_message(const ErrorTerm& t, const char* wha
            "' under parameters in the model";
 }
 
+// One message for every missing parameter: a single one keeps the one-term form; several are
+// listed, each with the option, the survey key and the model key that may give it.
+inline std::string missing_parameters_message(const std::vector<MissingParameter>& m) {
+    if (m.size() == 1)
+        return m[0].what ? missing_parameter_message(*m[0].term, m[0].what, m[0].flag, m[0].key)
+                         : no_time_message(*m[0].term);
+    const ErrorTerm& first = *m[0].term;
+    std::string s = format_location(first.where) + (first.where.file.empty() ? "" : ": ") +
+                    std::to_string(m.size()) + " well parameters are missing (none is given on "
+                    "the command line, in the survey's '# key: value' lines or under parameters "
+                    "in the model):";
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const MissingParameter& x = m[i];
+        s += i ? "; " : " ";
+        if (x.what)
+            s += std::string("the ") + x.what + " (needed by term " + x.term->code + "): give " +
+                 x.flag + ", '# " + x.key + ": ...' in the survey, or '" + x.key +
+                 "' under parameters in the model";
+        else
+            s += "a time source (needed by term " + x.term->code + "): give a time_s survey "
+                 "column, --time-per-station SECONDS, --running-speed M_PER_H, or "
+                 "parameters.gyro.running_speed in the model";
+    }
+    for (const MissingParameter& x : m)
+        if (x.key && (std::string(x.key) == "btotal_nT" || std::string(x.key) == "dip_deg" ||
+                      std::string(x.key) == "declination_deg")) {
+            s += "; the magnetic field, dip and declination may also come from --magnetic-model "
+                 "wmm2025 with --latitude, --longitude and --date (docs/magnetic-reference.md)";
+            break;
+        }
+    return s;
+}
 
 } // namespace propagate_detail
 

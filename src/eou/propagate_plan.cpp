@@ -23,6 +23,9 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
         terms.push_back(&t);
     }
     plans.resize(terms.size());
+    // Every missing well parameter (and a missing time source) is collected over all terms and
+    // reported in one message (docs/cli.md "Well parameters").
+    std::vector<MissingParameter> missing;
     for (std::size_t i = 0; i < terms.size(); ++i) {
         const ErrorTerm& t = *terms[i];
         Plan& pl = plans[i];
@@ -31,7 +34,7 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
         pl.mode = t.propagation;
         auto require = [&](const std::optional<double>& v, const char* what,
                            const char* flag, const char* key) {
-            if (!v) throw ModelError(missing_parameter_message(t, what, flag, key));
+            if (!v) note_missing(missing, t, what, flag, key);
         };
         switch (t.weighting) {
         case Weighting::XCLH:
@@ -75,7 +78,10 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
         }
         default:
             if (weighting_is_recurrence(t.weighting)) {
-                if (!clock.has_time()) throw ModelError(no_time_message(t));
+                if (!clock.has_time()) {
+                    note_missing(missing, t, nullptr, nullptr, nullptr);
+                    break;
+                }
                 pl.kind = Kind::Recurrence;
                 pl.exact_rw = t.recurrence.type == RecurrenceType::RandomWalk &&
                               mp.gyro.random_walk_propagation == RandomWalkPropagation::Exact &&
@@ -111,7 +117,7 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
                 // Gyrocompassing weights divide by the horizontal earth rate Ω·cos(lat):
                 // at a pole it is 0 (cos(pi/2) rounds to 6e-17, giving ~1e32 m² instead of
                 // an error). never a meaningless number.
-                if (std::abs(std::cos(*p.latitude)) < 1e-9)
+                if (p.latitude && std::abs(std::cos(*p.latitude)) < 1e-9)
                     throw ModelError(format_location(t.where) +
                                      (t.where.file.empty() ? "" : ": ") + "term " + t.code +
                                      " (gyrocompassing) divides by the horizontal earth rate, "
@@ -122,6 +128,7 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
             break;
         }
     }
+    if (!missing.empty()) throw ModelError(missing_parameters_message(missing));
     declination = p.declination.value_or(0.0);
     convergence = p.convergence.value_or(0.0);
     latitude = p.latitude.value_or(0.0);

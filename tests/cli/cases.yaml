@@ -44,7 +44,7 @@ cases:
     args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-"]
     stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
     exit: 2
-    stderr_contains: ["eou: error:", "models/iscwsa-mwd-rev5.yaml:", "needs the total magnetic field", "--btotal"]
+    stderr_contains: ["eou: error:", "models/iscwsa-mwd-rev5.yaml:", "3 well parameters are missing", "the total magnetic field (needed by term ABXY-TI1S): give --btotal NT, '# btotal_nT: ...' in the survey, or 'btotal_nT' under parameters in the model", "the magnetic dip (needed by term ABXY-TI1S): give --dip DEG, '# dip_deg: ...'", "the declination (needed by term ABXY-TI1S): give --declination DEG, '# declination_deg: ...'", "--magnetic-model wmm2025"]
   # --- survey rules (docs/cli.md) ---
   - name: survey-no-header-columns
     args: [run, --model, models/iscwsa-mwd-rev4.yaml, --survey, "-"]
@@ -354,3 +354,15 @@ cases:
     file_contains:
       - file: "{tmp}/out/HA.csv"
         contains: ["\n0,", "\n5,"]
+  # --- well parameters (docs/cli.md): every missing one in one message ---
+  - name: missing-one-parameter-keeps-the-term-form
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --btotal, "50000", --dip, "70"]
+    stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["term ABXY-TI1S needs the declination, which is not given; expected --declination DEG on the command line, '# declination_deg: ...' in the survey, or 'declination_deg' under parameters in the model"]
+  - name: missing-parameters-gyro-latitude-and-time
+    args: [run, --model, models/owsg-gyro-ns-ct.yaml, --survey, "-"]
+    stdin: "md,inc,azi\n0,0,0\n30,30,45\n"
+    exit: 2
+    stderr_contains: ["well parameters are missing", "the latitude (needed by term", "give --latitude DEG"]

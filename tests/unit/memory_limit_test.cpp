@@ -256,7 +256,8 @@ TEST(MemoryLimit, SmallInputsRunUnderTheSmallLimit) {
     // The limit is not so small that everything fails: the bundled example runs under it.
     EnvVar env("EOU_MEMORY_LIMIT", kSmallLimit);
     const auto r = run_cli({"compare", "--model", source_path("models/stim300.yaml"), "--survey",
-                            source_path("surveys/thesis-wellbore-1.csv"), "--tolerance", "h=5cm"});
+                            source_path("surveys/thesis-wellbore-1.csv"), "--tolerance", "h=5cm",
+                            "--policy", "capability"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
