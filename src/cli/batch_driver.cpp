@@ -4,6 +4,8 @@
 
 #include "eou/io/atomic_file.hpp"
 #include "eou/io/station_table.hpp"
+#include "eou/io/survey_csv.hpp"
+#include "eou/io/text.hpp"
 #include "eou/io/table.hpp"
 #include "cli/parallel.hpp"
 
@@ -14,6 +16,7 @@
 #include <cctype>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -136,7 +139,16 @@ std::vector<std::string> hole_output_names(const std::vector<std::string> &holes
 }
 
 std::vector<std::string> collect_inputs(const std::vector<std::string> &inputs,
-                                        const std::string &exclude_dir) {
+                                        const std::string &exclude_dir,
+                                        std::vector<std::string> *skipped) {
+    auto written_by_eou = [](const fs::path &p) {
+        std::ifstream f(p);
+        std::string line;
+        while (std::getline(f, line))
+            if (!io::trim_view(line).empty())
+                return io::eou_table_command(line).has_value();
+        return false;
+    };
     std::vector<std::string> files;
     std::error_code ec;
     const fs::path excl = exclude_dir.empty() ? fs::path() : fs::weakly_canonical(exclude_dir, ec);
@@ -155,8 +167,14 @@ std::vector<std::string> collect_inputs(const std::vector<std::string> &inputs,
                  it != fs::recursive_directory_iterator(); it.increment(e2)) {
                 if (e2)
                     break;
-                if (it->is_regular_file(e2) && log_extension(it->path()) && !excluded(it->path()))
+                if (it->is_regular_file(e2) && log_extension(it->path()) && !excluded(it->path())) {
+                    if (written_by_eou(it->path())) {
+                        if (skipped)
+                            skipped->push_back(it->path().lexically_normal().string());
+                        continue;
+                    }
                     files.push_back(it->path().lexically_normal().string());
+                }
             }
             return true;
         }

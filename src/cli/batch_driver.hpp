@@ -28,10 +28,14 @@ struct BatchDriverOptions {
 };
 
 // Files from paths, directories (recursive; *.csv, *.txt, *.log, *.dat) and globs; sorted,
-// unique. Files under `exclude_dir` (the output folder) are skipped. Throws InputError for a
-// path that does not exist and matches nothing.
+// unique. Files under `exclude_dir` (the output folder) are skipped, and so are files found in a
+// directory that eou wrote (first line "# eou VERSION COMMAND": an earlier batch's per-hole
+// tables and summary, run output); those are listed in `skipped` when given. Named files and
+// glob matches are always kept. Throws InputError for a path that does not exist and matches
+// nothing.
 std::vector<std::string> collect_inputs(const std::vector<std::string>& inputs,
-                                        const std::string& exclude_dir = "");
+                                        const std::string& exclude_dir = "",
+                                        std::vector<std::string>* skipped = nullptr);
 
 // Runs the batch over `files`; writes DIR/<hole>.csv (and .md) and returns the summary rows.
 // `progress(done, total)` is called from worker threads under a lock. An unreadable log is a

@@ -94,8 +94,24 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     io::OutputFolder folder(o.out_dir);
     io::AtomicFileSet outputs;
     driver.outputs = &outputs;
-    const std::vector<std::string> files = collect_inputs(o.inputs, o.out_dir);
-    if (files.empty()) throw InputError({o.inputs.front(), 0, 0, ""}, "no log files found (*.csv, *.txt, *.log, *.dat)");
+    std::vector<std::string> skipped;
+    const std::vector<std::string> files = collect_inputs(o.inputs, o.out_dir, &skipped);
+    std::string skipped_text;
+    if (!skipped.empty()) {
+        std::sort(skipped.begin(), skipped.end());
+        skipped_text = std::to_string(skipped.size()) + " file" + (skipped.size() == 1 ? "" : "s") +
+                       " in the input folders written by eou (an earlier batch's per-hole "
+                       "tables or summary, or eou run output) skipped: ";
+        for (std::size_t i = 0; i < skipped.size() && i < 5; ++i)
+            skipped_text += (i ? ", " : "") + skipped[i];
+        if (skipped.size() > 5) skipped_text += " and " + std::to_string(skipped.size() - 5) + " more";
+        skipped_text += "; name a per-hole table as a file to read it as a survey";
+    }
+    if (files.empty())
+        throw InputError({o.inputs.front(), 0, 0, ""},
+                         "no log files found (*.csv, *.txt, *.log, *.dat)" +
+                             (skipped_text.empty() ? std::string() : "; " + skipped_text));
+    if (!skipped_text.empty()) ctx.warn(skipped_text);
 
     Progress bar(ctx.err, "holes");
     auto progress = [&](std::size_t done, std::size_t total) { bar.update(done, total); };

@@ -366,3 +366,45 @@ cases:
     stdin: "md,inc,azi\n0,0,0\n30,30,45\n"
     exit: 2
     stderr_contains: ["well parameters are missing", "the latitude (needed by term", "give --latitude DEG"]
+  # --- batch and eou's own output (docs/cli.md "Survey CSV") ---
+  - name: batch-rerun-skips-earlier-output-in-the-tree
+    args: [batch, tests/data/batch-rerun/site, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    stdout_contains: ["eou batch: 1 holes from 1 files; 0 unreadable"]
+    stderr_contains: ["2 files in the input folders written by eou (an earlier batch's per-hole tables or summary, or eou run output) skipped: tests/data/batch-rerun/site/out/P7.csv, tests/data/batch-rerun/site/out/summary.csv"]
+    file_contains:
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nP7,tests/data/batch-rerun/site/a0a180_hand.csv,a0a180,2026-03-02,3.5,8,0.0141992,-0.00999908,0.0173666,0.000154307,201.536,"]
+  - name: batch-reads-its-per-hole-table-as-a-survey
+    args: [batch, tests/data/batch-rerun/site/out/P7.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/out/P7.csv"
+        contains: ["a station table of 'eou batch', read as a survey: md, inc, azi and tvd are used"]
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nP7,tests/data/batch-rerun/site/out/P7.csv,survey,2026-03-02,3.5,8,0.0141992,-0.00999908,0.0173666,0.000154307,201.536,"]
+  - name: batch-reads-run-output-as-a-survey
+    args: [batch, tests/data/batch-rerun/run-c7.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml, -t, "h=1:75"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/out/C7.csv"
+        contains: ["a station table of 'eou run', read as a survey"]
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nC7,tests/data/batch-rerun/run-c7.csv,survey,,20,41,0.249342,0.249342,0.352622,0.00320165,56.7179,1.33434,h=1:75 at MD 20,FAIL,as-built,"]
+  - name: batch-refuses-its-summary-by-name
+    args: [batch, tests/data/batch-rerun/site/out/summary.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 2
+    stderr_contains: ["tests/data/batch-rerun/site/out/summary.csv:1:1: this is the table of 'eou batch summary' (one row per hole), not an inclinometer log"]
+  - name: batch-only-earlier-output-is-an-error
+    args: [batch, tests/data/batch-rerun/site/out, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 2
+    stderr_contains: ["no log files found (*.csv, *.txt, *.log, *.dat); 2 files in the input folders written by eou", "name a per-hole table as a file to read it as a survey"]
+  - name: run-refuses-a-compare-table-as-survey
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, "-"]
+    stdin: "# eou 0.1.0 compare\nmodel,survey,td\nm,s,20\n"
+    exit: 2
+    stderr_contains: ["<stdin>:1:1: this is the table of 'eou compare', not a survey"]
+  - name: run-refuses-depths-in-cm
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/batch-rerun/run-c7-cm.csv]
+    exit: 2
+    stderr_contains: ["the table's depths are in cm (its '# units:' line); a survey is read in m, ft or usft"]

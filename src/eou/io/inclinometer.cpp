@@ -337,6 +337,22 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
 
     InclinometerLog log;
     std::optional<LogFormat> fmt_detected = detect(h);
+    // A table eou wrote: its station tables are surveys; anything else (the batch summary) is
+    // not a log and is refused by name.
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (trim(lines[i]).empty()) continue;
+        if (const auto cmd = eou_table_command(lines[i])) {
+            if (!eou_station_table(*cmd))
+                throw InputError({name, static_cast<int>(i) + 1, 1, ""},
+                                 "this is the table of 'eou " + *cmd + "'" +
+                                     (*cmd == "batch summary" ? " (one row per hole)" : "") +
+                                     ", not an inclinometer log; expected a survey, "
+                                     "displacement or a0a180 log (eou batch's per-hole "
+                                     "<hole>.csv tables are read as surveys)");
+            fmt_detected = LogFormat::Survey;
+        }
+        break;
+    }
     if (o.format) log.format = *o.format;
     else if (fmt_detected) log.format = *fmt_detected;
     else

@@ -90,6 +90,25 @@ bool parse_double(const std::string& field, double& v) {
 
 } // namespace
 
+std::optional<std::string> eou_table_command(std::string_view line) {
+    std::string_view t = trim_view(line);
+    if (t.rfind("#", 0) != 0) return std::nullopt;
+    t = trim_view(t.substr(1));
+    if (t.rfind("eou ", 0) != 0) return std::nullopt;
+    t = trim_view(t.substr(4));
+    // VERSION: digits and dots first (0.1.0, 0.1.0-dev)
+    if (t.empty() || !std::isdigit(static_cast<unsigned char>(t.front()))) return std::nullopt;
+    const auto sp = t.find(' ');
+    if (sp == std::string_view::npos) return std::nullopt;
+    const std::string cmd(trim_view(t.substr(sp + 1)));
+    if (cmd.empty()) return std::nullopt;
+    return cmd;
+}
+
+bool eou_station_table(const std::string& c) {
+    return c == "run" || c == "batch" || c == "survey" || c.rfind("survey ", 0) == 0;
+}
+
 double depth_unit_factor(DepthUnit u) {
     switch (u) {
     case DepthUnit::Metre: return 1.0;
@@ -206,12 +225,36 @@ struct SurveyCsvReader::Impl {
     std::optional<DepthUnit> meta_unit;
     std::optional<AzimuthReference> meta_ref;
 
+    // A table eou wrote: the command of its "# eou VERSION COMMAND" first line, and the unit
+    // of its "# units: md, ... in UNIT;" line.
+    std::optional<std::string> eou_command;
+    std::string eou_units;
+    bool first_line = true;
+
     void read_header() {
         bool have_header = false;
         while (!have_header && next_line()) {
             const std::string_view t = trim_view(line);
             if (t.empty()) continue;
+            if (first_line) {
+                first_line = false;
+                eou_command = eou_table_command(t);
+                if (eou_command && !eou_station_table(*eou_command))
+                    error(lineno, 1, "",
+                          "this is the table of 'eou " + *eou_command +
+                              "', not a survey; expected md,inc,azi stations (the station tables "
+                              "of eou run and of eou batch's <hole>.csv are read as surveys)");
+            }
             if (t[0] == '#') {
+                if (eou_command) {
+                    const std::string body = trim(t.substr(1));
+                    if (body.rfind("units: md", 0) == 0) {
+                        const auto in = body.find(" in ");
+                        const auto end = body.find(';');
+                        if (in != std::string::npos && end != std::string::npos && in < end)
+                            eou_units = trim(body.substr(in + 4, end - in - 4));
+                    }
+                }
                 metadata(t, true);
                 continue;
             }
@@ -240,6 +283,7 @@ struct SurveyCsvReader::Impl {
                 case Col::Time: set(idx_time, "time"); break;
                 case Col::SurveyQc: break; // eou survey's own columns (docs/raw-survey.md §3)
                 case Col::None:
+                    if (eou_command) break; // eou's computed columns: one note below
                     // Named up to kMaxErrors, like the row errors; the rest are counted.
                     if (++unused_columns > kMaxErrors) break;
                     warnings.push_back(header.source + ":" + std::to_string(lineno) + ": column '" + cname + "' is not used by eou (known columns: md, inc, azi, tvd, time_s)");
@@ -250,6 +294,18 @@ struct SurveyCsvReader::Impl {
                 warnings.push_back(header.source + ":" + std::to_string(lineno) + ": and " +
                                    std::to_string(unused_columns - kMaxErrors) +
                                    " more columns not used by eou");
+            if (eou_command && (*eou_command == "run" || *eou_command == "batch")) {
+                warnings.push_back(header.source + ": a station table of 'eou " + *eou_command +
+                                   "', read as a survey: md, inc, azi and tvd are used, its "
+                                   "computed columns (positions, covariances, sigmas, axes) are "
+                                   "not");
+                if (eou_units == "ft") meta_unit = meta_unit.value_or(DepthUnit::Foot);
+                else if (!eou_units.empty() && eou_units != "m")
+                    error(lineno, 1, "md",
+                          "the table's depths are in " + eou_units +
+                              " (its '# units:' line); a survey is read in m, ft or usft: "
+                              "write it with --output-unit m or ft");
+            }
             if (idx_md < 0) error(lineno, 1, "md", "header has no MD column; expected one of md, md_m, md_ft, MD, depth");
             if (idx_inc < 0) error(lineno, 1, "inc", "header has no inclination column; expected one of inc, incl, inc_deg, Inc");
             if (idx_azi < 0) error(lineno, 1, "azi", "header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi");

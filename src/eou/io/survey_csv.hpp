@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace eou::io {
@@ -73,6 +74,14 @@ SurveyReadResult read_survey_csv(std::istream& in, const std::string& name,
                                  const SurveyReadOptions& options = {});
 SurveyReadResult read_survey_csv_file(const std::string& path, std::istream& stdin_stream,
                                       const SurveyReadOptions& options = {});
+
+// What eou wrote, from a table's first line "# eou VERSION COMMAND" (e.g. "run", "batch",
+// "batch summary", "compare", "survey from ..."); nullopt when the line is not one eou writes.
+// Station tables of `eou run` and `eou batch` are read as surveys (md, inc, azi, tvd; the
+// computed columns are ignored), `eou survey` output is a survey; other eou tables are refused
+// by name (docs/cli.md "Survey CSV").
+std::optional<std::string> eou_table_command(std::string_view first_line);
+bool eou_station_table(const std::string& command); // run, batch or survey output
 
 double depth_unit_factor(DepthUnit u); // metres per unit
 std::string depth_unit_name(DepthUnit u);
