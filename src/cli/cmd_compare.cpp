@@ -56,9 +56,11 @@ int execute(const CompareCli& o, Context& ctx) {
     std::vector<std::string> labels;
     std::optional<FilteredAzimuth> filtered;
     if (!o.filtered_azimuth.empty()) filtered = parse_filtered_azimuth(o.filtered_azimuth);
+    std::vector<std::string> paths; // the file of each row label, for the header
     for (const auto& m : o.models) {
         models.push_back(io::load_model_file(m));
-        labels.push_back(m);
+        labels.push_back(models.back().info.short_name);
+        paths.push_back(m);
         for (const auto& w : models.back().load_warnings) ctx.warn(w);
         // --filtered-azimuth: every model with gyro drift/random-walk terms also gets a row with
         // those terms replaced by the filter's random azimuth error, so both rank side by side.
@@ -67,7 +69,9 @@ int execute(const CompareCli& o, Context& ctx) {
             try {
                 ToolModel f = apply_filtered_azimuth(models.back(), *filtered, replaced);
                 models.push_back(std::move(f));
-                labels.push_back(m + " (filtered " + o.filtered_azimuth + ")");
+                labels.push_back(models.back().info.short_name + " (filtered " +
+                                 o.filtered_azimuth + ")");
+                paths.push_back(m);
             } catch (const ModelError&) {
                 // No gyro terms to replace: the model is compared unfiltered only.
             }
@@ -76,6 +80,14 @@ int execute(const CompareCli& o, Context& ctx) {
     if (filtered && models.size() == o.models.size())
         throw Error("--filtered-azimuth " + o.filtered_azimuth + ": none of the models has gyro "
                     "drift or random-walk terms for a filter to replace");
+    // Model short names label the rows; two files with one short name are told apart by path.
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        for (std::size_t j = 0; j < labels.size(); ++j)
+            if (i != j && models[i].info.short_name == models[j].info.short_name &&
+                paths[i] != paths[j]) {
+                labels[i] += " [" + paths[i] + "]";
+                break;
+            }
     std::vector<Survey> surveys;
     for (const auto& s : o.surveys) {
         auto r = io::read_survey_csv_file(s, ctx.in, o.well.read_options());
@@ -89,6 +101,10 @@ int execute(const CompareCli& o, Context& ctx) {
 
     io::Table t;
     t.comments.push_back(std::string("eou ") + EOU_VERSION + " compare");
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        t.comments.push_back("model " + labels[i] + ": id " + models[i].info.id +
+                             (models[i].info.revision.empty() ? "" : ", revision " + models[i].info.revision) +
+                             ", from " + paths[i]);
     std::string ts = "tolerances:";
     for (const auto& x : tol) ts += " " + x.text;
     t.comments.push_back(ts + " (all must hold at every station; h judged on the " +

@@ -35,6 +35,8 @@ struct RunOptions {
     bool per_term = false;
     bool strict = false; // refuse stations outside the model's validity (validity.hpp)
     std::string filtered_azimuth;
+    std::string columns, stations = "all"; // --columns, --stations (docs/cli.md "eou run")
+    int precision = 10;                    // significant digits
     WellOptions well;
 };
 
@@ -63,6 +65,10 @@ int execute(const RunOptions& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    if (o.precision < 1 || o.precision > 17)
+        throw Error("--precision " + std::to_string(o.precision) +
+                    ": expected 1 to 17 significant digits");
+    io::StationSelection selection(o.stations, ou.metres);
     const PositionMethod method = o.method == "balanced-tangential" ? PositionMethod::BalancedTangential
                                                                     : PositionMethod::MinimumCurvature;
     const WellParameters cli_params = o.well.parameters();
@@ -138,13 +144,17 @@ int execute(const RunOptions& o, Context& ctx) {
     header.push_back(std::string("method: ") +
                      (method == PositionMethod::MinimumCurvature ? "minimum curvature" : "balanced tangential") +
                      " positions; ISCWSA balanced-tangential derivatives for the covariance");
+    // Covariances in the output unit squared (m2 by default), named in the units line.
     if (o.per_term) {
-        header.push_back("units: md in " + ou.name + "; cov_* in m2 (1 sigma)");
+        header.push_back("units: md in " + ou.name + "; cov_* in " + ou.name + "2 (1 sigma)");
         header.push_back("rows: one per station and term, then TOTAL");
     } else {
         header.push_back("sigma: " + sigma_label(o.sigma));
-        header.push_back(io::station_units_line(ou.name, true));
+        header.push_back(io::station_units_line(ou.name, true, ou.name));
     }
+    if (!selection.all()) header.push_back("stations: " + selection.description());
+    if (o.precision != 10)
+        header.push_back("precision: " + std::to_string(o.precision) + " significant digits");
 
     std::vector<std::string> columns;
     if (o.per_term) columns = {"md", "term", "cov_nn", "cov_ee", "cov_vv", "cov_ne", "cov_nv", "cov_ev"};
@@ -160,8 +170,36 @@ int execute(const RunOptions& o, Context& ctx) {
     io::AtomicFile file(o.output, ctx.out);
     io::TableWriter::Options wo;
     wo.reject_non_finite = true;
+    wo.significant_digits = o.precision;
+    wo.select = io::split_list(o.columns);
+    if (!o.columns.empty() && wo.select.empty()) throw Error("--columns: no column named");
+    wo.aliases = io::station_column_aliases();
     io::TableWriter rw(file.stream(), format, header, columns, wo);
-    const double lu = ou.metres;
+    const double lu = ou.metres, cu2 = ou.metres * ou.metres;
+    // One station's rows; terms: 6 per term then the 6 of TOTAL (per-term format only).
+    auto write = [&](const StationRow& r, std::uint8_t vf, const std::vector<double>& terms) {
+        if (o.per_term) {
+            const std::size_t nt = run.terms().size();
+            for (std::size_t t = 0; t <= nt; ++t) {
+                rw.begin_row();
+                rw.number(r.md / lu);
+                rw.text(t < nt ? run.terms()[t]->code : std::string("TOTAL"));
+                for (int comp = 0; comp < 6; ++comp) rw.number(terms[6 * t + comp] / cu2);
+                rw.end_row();
+            }
+            return;
+        }
+        rw.begin_row();
+        io::write_station_cells(rw, r, lu, true, lu);
+        rw.text(ValidityCheck::names(vf));
+        rw.end_row();
+    };
+    // --stations: a row is written once the next one has arrived (the last is known only at
+    // the end of the input).
+    StationRow held;
+    std::uint8_t held_flags = 0;
+    bool holding = false;
+    std::vector<double> cur_terms, held_terms;
     WellRun::Block b;
     while (run.next(b)) {
         for (const StationRow& r : b.rows) {
@@ -178,26 +216,25 @@ int execute(const RunOptions& o, Context& ctx) {
                                      "--strict to get them flagged in the flags column");
             if (o.per_term) {
                 const std::size_t j = r.index - b.raw.first;
-                for (std::size_t t = 0; t < b.raw.per_term.size(); ++t) {
-                    rw.begin_row();
-                    rw.number(r.md / lu);
-                    rw.text(run.terms()[t]->code);
-                    for (int comp = 0; comp < 6; ++comp) rw.number(b.raw.per_term[t][comp][j]);
-                    rw.end_row();
-                }
-                rw.begin_row();
-                rw.number(r.md / lu);
-                rw.text("TOTAL");
-                for (int comp = 0; comp < 6; ++comp) rw.number(b.raw.total[comp][j]);
-                rw.end_row();
+                cur_terms.resize(6 * (b.raw.per_term.size() + 1));
+                for (std::size_t t = 0; t < b.raw.per_term.size(); ++t)
+                    for (int comp = 0; comp < 6; ++comp) cur_terms[6 * t + comp] = b.raw.per_term[t][comp][j];
+                for (int comp = 0; comp < 6; ++comp)
+                    cur_terms[6 * b.raw.per_term.size() + comp] = b.raw.total[comp][j];
+            }
+            if (selection.all()) {
+                write(r, vf, cur_terms);
                 continue;
             }
-            rw.begin_row();
-            io::write_station_cells(rw, r, lu, true);
-            rw.text(ValidityCheck::names(vf));
-            rw.end_row();
+            if (holding && selection.keep(held)) write(held, held_flags, held_terms);
+            held = r;
+            held_flags = vf;
+            held_terms.swap(cur_terms);
+            holding = true;
         }
     }
+    if (holding && selection.keep_last(held)) write(held, held_flags, held_terms);
+    selection.finish();
     bar.finish();
     rw.finish();
     file.commit();
@@ -218,7 +255,17 @@ void add_run_command(CLI::App& app, Context& ctx) {
                   "of flagging it in the flags column");
     cmd->add_flag("--per-term", o->per_term, "Long format: one row per station and term plus TOTAL (cov_* only)");
     cmd->add_option("--method", o->method, "Position method: min-curvature or balanced-tangential")->check(CLI::IsMember({"min-curvature", "balanced-tangential"}))->capture_default_str();
-    cmd->add_option("--output-unit", o->output_unit, "Unit of md, positions, sigmas and semi-axes: m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
+    cmd->add_option("--output-unit", o->output_unit, "Unit of md, positions, sigmas and semi-axes (covariances in its square): m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
+    cmd->add_option("--columns", o->columns,
+                    "Columns to write, in this order, comma-separated (e.g. md,north,east,sigma_n; "
+                    "short names n, e, v, sn, se, sv, major, minor, major_azi and the groups "
+                    "position, cov, sigma, ellipse)");
+    cmd->add_option("--precision", o->precision, "Significant digits of the numbers (1 to 17)")
+        ->capture_default_str();
+    cmd->add_option("--stations", o->stations,
+                    "Stations to write: all, td, every:N (every Nth), every:30m (every 30 m of "
+                    "MD; m, cm, mm, ft, in) or md:LIST (MDs of stations, in the output unit)")
+        ->capture_default_str();
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Replace the gyro drift/random-walk terms by a random azimuth term of this 1-sigma "
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");

@@ -408,3 +408,41 @@ cases:
     args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/batch-rerun/run-c7-cm.csv]
     exit: 2
     stderr_contains: ["the table's depths are in cm (its '# units:' line); a survey is read in m, ft or usft"]
+  # --- run output for reports (docs/cli.md "eou run"): --columns, --precision, --stations ---
+  - name: run-columns-precision-stations
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,n,e,sigma,major", --precision, "4", --stations, "every:5m"]
+    exit: 0
+    golden_stdout: tests/cli/golden/run-columns-precision-stations.csv
+  - name: run-columns-group-every-nth-markdown
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "every:10", --columns, "MD,position", --output-unit, cm, --format, md]
+    exit: 0
+    stdout_contains: ["- stations: stations 0, 10, 20, ... (every 10), and the last", "| md | north | east | tvd |\n|---|---|---|---|\n| 0 | 0 | 0 | 0 |\n| 500 | 5.996831963 | 5.996831963 | 499.925613 |", "| 2000 | 24.93416958 | 24.93416958 | 1999.686512 |\n"]
+  - name: run-stations-md-list-json-cov-in-output-unit
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "md:0,1000,2000", --columns, "md,cov_nn", --output-unit, cm, --format, json]
+    exit: 0
+    stdout_contains: ["cov_* in cm2 (1 sigma)", "\"columns\": [\n    \"md\",\n    \"cov_nn\"\n  ]", "\"md\": 2000.0,\n      \"cov_nn\": 0.01281316606\n"]
+  - name: run-stations-td-cov-m2-by-default
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,cov_nn", --stations, td]
+    exit: 0
+    stdout_contains: ["cov_* in m2 (1 sigma)", "\nmd,cov_nn\n20,1.281316606e-06\n"]
+  - name: run-per-term-td-cov-in-mm2
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --per-term, --stations, td, --output-unit, mm]
+    exit: 0
+    stdout_contains: ["# units: md in mm; cov_* in mm2 (1 sigma)", "\n20000,TOTAL,1.281316606,"]
+  - name: run-stations-md-without-station
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "md:10,10.25"]
+    exit: 2
+    stderr_contains: ["--stations md:10,10.25: no station at MD 10.25 (in the output unit); expected MDs of survey stations"]
+  - name: run-columns-unknown
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,depth"]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["--columns: unknown column 'depth'; expected some of md, inc, azi", "or the short names n, e, v, sn, se, sv, major"]
+  - name: run-stations-bad-form
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "every:30furlong"]
+    exit: 2
+    stderr_contains: ["--stations every:30furlong: unknown unit 'furlong'"]
+  - name: compare-rows-name-models-by-short-name
+    args: [compare, -m, models/stim300.yaml, -m, models/mpu6500.yaml, -s, surveys/thesis-wellbore-1.csv, -t, h=5cm, --policy, capability]
+    exit: 1
+    stdout_contains: ["# model STIM300 (Sensonor): id STIM300, from models/stim300.yaml", "\nSTIM300 (Sensonor),surveys/thesis-wellbore-1.csv,", "\nMPU6500 (InvenSense),surveys/thesis-wellbore-1.csv,"]

@@ -80,7 +80,8 @@ TEST(FilteredAzimuth, CompareAddsFilteredRow) {
     // The raw 5-degree drift fails 1 m at 2 sigma (lateral ~ 2 x 5 deg x 20 m); the filtered
     // 0.25-degree random term passes: exit 1, filtered row first (best first).
     EXPECT_EQ(r.exit_code, 1) << r.err;
-    EXPECT_NE(r.out.find(dir + "/m.yaml (filtered 0.25deg)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\nT (filtered 0.25deg),"), std::string::npos) << r.out; // short name
+    EXPECT_NE(r.out.find("# model T (filtered 0.25deg): id T, from " + dir + "/m.yaml"), std::string::npos) << r.out;
     const auto run = eou::test::run_cli({"run", "--model", dir + "/m.yaml", "--survey", dir + "/s.csv",
                                          "--filtered-azimuth", "0.25deg"});
     ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -92,9 +93,9 @@ TEST(FilteredAzimuth, CompareAddsFilteredRow) {
         if (ch == ',' || ch == '\n') { f.push_back(cur); cur.clear(); } else cur += ch;
     }
     ASSERT_GT(f.size(), 14u);
-    const std::string filtered_row = r.out.substr(r.out.find(dir + "/m.yaml (filtered"));
+    const std::string filtered_row = r.out.substr(r.out.find("\nT (filtered") + 1);
     EXPECT_NE(filtered_row.substr(0, filtered_row.find('\n')).find("PASS"), std::string::npos) << filtered_row;
-    EXPECT_LT(r.out.find("(filtered"), r.out.find(dir + "/m.yaml,")) << r.out;
+    EXPECT_LT(r.out.find("\nT (filtered"), r.out.find("\nT,")) << r.out;
     EXPECT_NE(filtered_row.substr(0, filtered_row.find('\n')).find("," + f[13] + ","), std::string::npos)
         << "sigma_e " << f[13] << " not in " << filtered_row;
     const auto bad = eou::test::run_cli({"compare", "--model", "models/iscwsa-mwd-rev4.yaml", "--survey", dir + "/s.csv",

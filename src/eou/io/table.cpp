@@ -2,6 +2,7 @@
 
 #include "eou/error.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -16,7 +17,28 @@ Format parse_format(std::string_view name) {
     throw Error("unknown output format '" + std::string(name) + "'; expected csv, md or json");
 }
 
+std::vector<std::string> split_list(std::string_view text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find(',', start);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view f = text.substr(start, end - start);
+        while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
+        while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
+        if (!f.empty()) out.emplace_back(f);
+        start = end + 1;
+    }
+    return out;
+}
+
 namespace {
+
+std::string lower_text(std::string_view s) {
+    std::string o(s);
+    for (char& c : o) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return o;
+}
 
 // Exact powers of ten representable in a double.
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
@@ -197,6 +219,37 @@ constexpr std::size_t kFlushBytes = 1u << 16;
 TableWriter::TableWriter(std::ostream& out, Format format, const std::vector<std::string>& comments,
                          std::vector<std::string> columns, Options options)
     : out_(out), format_(format), columns_(std::move(columns)), options_(std::move(options)) {
+    out_columns_ = columns_.size();
+    std::vector<std::string> shown = columns_;
+    if (!options_.select.empty()) {
+        auto index_of = [&](const std::string& name) -> std::size_t {
+            for (std::size_t i = 0; i < columns_.size(); ++i)
+                if (lower_text(columns_[i]) == lower_text(name)) return i;
+            return columns_.size();
+        };
+        for (const std::string& want : options_.select) {
+            std::vector<std::string> names{want};
+            for (const auto& [alias, targets] : options_.aliases)
+                if (lower_text(alias) == lower_text(want) && index_of(want) == columns_.size())
+                    names = targets;
+            for (const std::string& n : names) {
+                const std::size_t i = index_of(n);
+                if (i == columns_.size()) {
+                    std::string all;
+                    for (const auto& c : columns_) all += (all.empty() ? "" : ", ") + c;
+                    std::string al;
+                    for (const auto& a : options_.aliases) al += (al.empty() ? "" : ", ") + a.first;
+                    throw Error("--columns: unknown column '" + want + "'; expected some of " + all +
+                                (al.empty() ? std::string() : " or the short names " + al));
+                }
+                pick_.push_back(i);
+            }
+        }
+        shown.clear();
+        for (std::size_t i : pick_) shown.push_back(columns_[i]);
+        out_columns_ = pick_.size();
+        slots_.resize(columns_.size());
+    }
     switch (format_) {
     case Format::Csv:
         for (const auto& c : comments) {
@@ -204,9 +257,9 @@ TableWriter::TableWriter(std::ostream& out, Format format, const std::vector<std
             append_line_safe(buf_, c);
             buf_ += '\n';
         }
-        for (std::size_t i = 0; i < columns_.size(); ++i) {
+        for (std::size_t i = 0; i < shown.size(); ++i) {
             if (i) buf_ += ',';
-            append_csv(buf_, columns_[i]);
+            append_csv(buf_, shown[i]);
         }
         buf_ += '\n';
         break;
@@ -223,13 +276,13 @@ TableWriter::TableWriter(std::ostream& out, Format format, const std::vector<std
         }
         if (!comments.empty()) buf_ += '\n';
         buf_ += '|';
-        for (const auto& c : columns_) {
+        for (const auto& c : shown) {
             buf_ += ' ';
             append_md(buf_, c);
             buf_ += " |";
         }
         buf_ += "\n|";
-        for (std::size_t i = 0; i < columns_.size(); ++i) buf_ += "---|";
+        for (std::size_t i = 0; i < shown.size(); ++i) buf_ += "---|";
         buf_ += '\n';
         break;
     case Format::Json: {
@@ -247,9 +300,9 @@ TableWriter::TableWriter(std::ostream& out, Format format, const std::vector<std
         };
         array("meta", comments);
         buf_ += ",\n";
-        array("columns", columns_);
+        array("columns", shown);
         buf_ += ",\n  \"rows\": [";
-        for (const auto& c : columns_) json_keys_.push_back("\n      " + json_text(c) + ": ");
+        for (const auto& c : shown) json_keys_.push_back("\n      " + json_text(c) + ": ");
         break;
     }
     }
@@ -262,6 +315,7 @@ void TableWriter::begin_row() {
 }
 
 // Separator before a cell; false when the cell is beyond the columns (JSON drops it).
+// Not used with a selection (cells go to slots_, framed at end_row).
 void TableWriter::start_cell() {
     if (format_ == Format::Csv && field_ > 0) buf_ += ',';
     else if (format_ == Format::Markdown) buf_ += ' ';
@@ -272,6 +326,22 @@ void TableWriter::start_cell() {
 }
 
 void TableWriter::raw_cell(std::string_view text, bool quote_csv) {
+    if (!pick_.empty()) {
+        if (field_ < slots_.size()) {
+            std::string& slot = slots_[field_];
+            slot.clear();
+            if (format_ == Format::Csv) {
+                if (quote_csv) append_csv(slot, text);
+                else slot.append(text);
+            } else if (format_ == Format::Markdown) {
+                append_md(slot, text);
+            } else {
+                slot.append(text);
+            }
+        }
+        ++field_;
+        return;
+    }
     start_cell();
     if (format_ == Format::Csv) {
         if (quote_csv) append_csv(buf_, text);
@@ -292,7 +362,7 @@ void TableWriter::number(double v) {
                                (field_ < columns_.size() ? columns_[field_] : std::string("?")) + "'");
         if (format_ == Format::Json) return raw_cell("null", false);
     }
-    if (format_ == Format::Csv) { // the hot path of `eou run`: straight into the buffer
+    if (format_ == Format::Csv && pick_.empty()) { // the hot path of `eou run`: straight into the buffer
         if (field_ > 0) buf_ += ',';
         append_number(buf_, v, options_.significant_digits);
         ++field_;
@@ -328,7 +398,26 @@ void TableWriter::cell(const Cell& c) {
 }
 
 void TableWriter::end_row() {
-    if (format_ == Format::Json) buf_ += std::min(field_, columns_.size()) ? "\n    }" : "}";
+    if (!pick_.empty()) {
+        for (std::size_t k = 0; k < pick_.size(); ++k) {
+            const std::size_t i = pick_[k];
+            const std::string_view cell = i < field_ ? std::string_view(slots_[i]) : std::string_view();
+            if (format_ == Format::Csv) {
+                if (k) buf_ += ',';
+                buf_.append(cell);
+            } else if (format_ == Format::Markdown) {
+                buf_ += ' ';
+                buf_.append(cell);
+                buf_ += " |";
+            } else {
+                if (k) buf_ += ',';
+                buf_ += json_keys_[k];
+                buf_.append(i < field_ ? cell : std::string_view("null"));
+            }
+        }
+        field_ = pick_.size();
+    }
+    if (format_ == Format::Json) buf_ += std::min(field_, out_columns_) ? "\n    }" : "}";
     else buf_ += '\n';
     ++rows_;
     if (buf_.size() > kFlushBytes) flush();

@@ -13,6 +13,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -22,6 +23,9 @@ enum class Format { Csv, Markdown, Json };
 
 // "csv", "md"/"markdown", "json"; throws eou::Error otherwise.
 Format parse_format(std::string_view name);
+
+// A comma-separated list ("md, north,east"): the trimmed names, empty ones dropped.
+std::vector<std::string> split_list(std::string_view text);
 
 using Cell = std::variant<std::monostate, double, std::int64_t, std::string>;
 
@@ -43,6 +47,13 @@ public:
         // Throw NumericError naming the column on a NaN/Inf number (else written as nan/inf in
         // CSV/Markdown and null in JSON).
         bool reject_non_finite = false;
+        // Output only these columns, in this order (--columns): names of `columns` (case-
+        // insensitive) or aliases of `aliases`. Callers still write every cell of a row; the
+        // writer keeps the selected ones. Empty: every column. Unknown names throw eou::Error
+        // listing the columns.
+        std::vector<std::string> select;
+        // alias -> one or more column names ("n" -> {"north"}, "cov" -> the six cov_*).
+        std::vector<std::pair<std::string, std::vector<std::string>>> aliases;
     };
     // Writes the header (title, comments, columns) into the buffer.
     TableWriter(std::ostream& out, Format format, const std::vector<std::string>& comments,
@@ -69,7 +80,10 @@ private:
 
     std::ostream& out_;
     Format format_;
-    std::vector<std::string> columns_;
+    std::vector<std::string> columns_;   // every column the caller writes
+    std::vector<std::size_t> pick_;      // selected columns (indices into columns_), in order
+    std::vector<std::string> slots_;     // with a selection: the rendered cells of the row
+    std::size_t out_columns_ = 0;        // columns written
     std::vector<std::string> json_keys_; // "\n      \"column\": "
     Options options_;
     std::string buf_, scratch_;
