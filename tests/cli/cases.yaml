@@ -446,3 +446,16 @@ cases:
     args: [compare, -m, models/stim300.yaml, -m, models/mpu6500.yaml, -s, surveys/thesis-wellbore-1.csv, -t, h=5cm, --policy, capability]
     exit: 1
     stdout_contains: ["# model STIM300 (Sensonor): id STIM300, from models/stim300.yaml", "\nSTIM300 (Sensonor),surveys/thesis-wellbore-1.csv,", "\nMPU6500 (InvenSense),surveys/thesis-wellbore-1.csv,"]
+  # --- exit codes per command (README "Errors and exit codes") ---
+  - name: report-exit-1-when-a-tolerance-fails
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --date, D, -o, "{tmp}/r.md"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["verdict (as-built)", "| FAIL |"]
+  - name: report-exit-0-when-met
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --policy, capability, --date, D, -o, "{tmp}/r.md"]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["verdict (capability)", "| PASS |"]

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <sstream>
 
 using namespace eou::test;
 
@@ -103,3 +104,28 @@ TEST(CliAtomicOutput, NoPartialFileOnMidStreamFailure) {
 }
 
 } // namespace
+
+// The README's exit-code table names every subcommand that `eou --help` lists (a command
+// added later must say what its codes mean).
+TEST(ReadmeExitCodes, EveryCommandIsListed) {
+    const CliResult help = run_cli({"--help"});
+    ASSERT_EQ(help.exit_code, 0);
+    const std::string readme = read_file(source_path("README.md"));
+    const auto table = readme.find("| command | 0 | 1 | 2 (besides bad input) |");
+    ASSERT_NE(table, std::string::npos) << "README: per-command exit-code table";
+    const std::string rows = readme.substr(table, readme.find("\n\n", table) - table);
+    std::istringstream in(help.out);
+    std::size_t commands = 0;
+    bool in_list = false;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("Subcommands:", 0) == 0) {
+            in_list = true;
+            continue;
+        }
+        if (!in_list || line.size() < 3 || line[0] != ' ' || line[2] == ' ') continue;
+        const std::string cmd = line.substr(2, line.find(' ', 2) - 2);
+        ++commands;
+        EXPECT_NE(rows.find("`eou " + cmd), std::string::npos) << "README exit table lacks " << cmd;
+    }
+    EXPECT_GE(commands, 12u) << help.out;
+}
