@@ -11,6 +11,7 @@
 #include "eou/units.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -104,7 +105,7 @@ std::string utc_date() {
     return buf;
 }
 
-std::vector<std::string> fit_lines(const AxisResult &a) {
+std::vector<std::string> fit_lines(const AxisResult &a, std::int64_t min_terms) {
     std::vector<std::string> out;
     const auto &u = a.column->unit;
     const bool gyro = io::is_gyro(u.quantity);
@@ -134,10 +135,27 @@ std::vector<std::string> fit_lines(const AxisResult &a) {
         out.push_back(ax + ": bias_instability = " + v + " (flat minimum " + num(*a.fit.sigma_min) +
                       " " + rate_unit + " at tau = " + num(*a.fit.tau_at_min, 4) +
                       " s, divided by " + num(allan::kFlickerFloorFactor, 3) + ")");
+    } else if (a.fit.excluded_minimum_tau) {
+        out.push_back(ax + ": bias instability: not used: the curve's minimum " +
+                      num(*a.fit.excluded_minimum_deviation) + " " + rate_unit + " at tau = " +
+                      num(*a.fit.excluded_minimum_tau, 4) + " s (" +
+                      num(a.fit.excluded_minimum_clusters, 4) +
+                      " independent clusters) is confirmed only by longer taus with fewer than "
+                      "--min-terms " + std::to_string(min_terms) +
+                      " independent clusters (too few to place it; log longer or lower "
+                      "--min-terms)");
     } else {
         out.push_back(ax + ": bias instability: no interior minimum (the curve still falls at the "
                            "longest tau; log longer)");
     }
+    const std::string excluded =
+        a.fit.excluded_points
+            ? "; " + std::to_string(a.fit.excluded_points) +
+                  (a.fit.excluded_points == 1 ? " point" : " points") + " from tau = " +
+                  num(*a.fit.excluded_from_tau, 4) + " s on have fewer than --min-terms " +
+                  std::to_string(min_terms) + " independent clusters, not fitted"
+            : std::string();
+    const std::string rrw_name = gyro ? "rate random walk" : "acceleration random walk";
     if (a.fit.rate_random_walk) {
         if (gyro)
             out.push_back(ax + ": rate_random_walk = " + num(*d.rate_random_walk) +
@@ -145,6 +163,13 @@ std::vector<std::string> fit_lines(const AxisResult &a) {
         else
             out.push_back(ax + ": acceleration_random_walk = " + num(*d.rate_random_walk) +
                           " m/s2/sqrt(s) (" + fit_desc(*a.fit.rate_random_walk) + ")");
+    } else if (!a.fit.sigma_min) {
+        out.push_back(ax + ": " + rrw_name + ": not found (it rises after the bias-instability "
+                           "minimum, and no minimum was found" + excluded + ")");
+    } else {
+        out.push_back(ax + ": " + rrw_name + ": not found (no slope +1/2 region after the "
+                           "minimum at tau = " + num(*a.fit.tau_at_min, 4) + " s" + excluded +
+                           "; log longer to see it)");
     }
     return out;
 }
@@ -166,29 +191,26 @@ std::optional<io::DatasheetValue> worst(const std::vector<std::pair<std::string,
     return d;
 }
 
-// The SVG, finished but not committed (it appears together with the table).
-std::unique_ptr<io::AtomicFile> write_plot(const AllanOptions &o, const std::vector<AxisResult> &axes,
+// The rate unit a column's deviation is in.
+std::string deviation_unit(const AxisResult &a) {
+    const auto &u = a.column->unit;
+    return io::is_integrated(u.quantity) ? u.label + "/s" : u.label;
+}
+
+// One SVG of the columns in one unit (one unit per y axis), finished but not committed (it
+// appears together with the table). `path` is --plot for the first unit, PLOT-UNIT.svg after.
+std::unique_ptr<io::AtomicFile> write_plot(const AllanOptions &o, const std::string &path,
+                                           const std::vector<const AxisResult *> &group,
                                            allan::Estimator e) {
     static const char *kColors[] = {"#1f77b4", "#d62728", "#2ca02c",
                                     "#9467bd", "#ff7f0e", "#8c564b"};
     svg::Plot p;
     p.title = std::string(allan::estimator_name(e)) + " of " + o.input;
     p.x = {"tau (s)", true, {}, {}};
-    std::string yl = "deviation";
-    std::vector<std::string> unit_names;
-    for (const AxisResult &a : axes) {
-        const auto &u = a.column->unit;
-        const std::string un = io::is_integrated(u.quantity) ? u.label + "/s" : u.label;
-        if (std::find(unit_names.begin(), unit_names.end(), un) == unit_names.end())
-            unit_names.push_back(un);
-    }
-    if (unit_names.size() == 1)
-        yl += " (" + unit_names.front() + ")";
-    else if (!unit_names.empty())
-        yl += " (each column in its own unit)";
-    p.y = {yl, true, {}, {}};
+    p.y = {"deviation (" + deviation_unit(*group.front()) + ")", true, {}, {}};
     std::size_t k = 0;
-    for (const AxisResult &a : axes) {
+    for (const AxisResult *ap : group) {
+        const AxisResult &a = *ap;
         svg::Series s;
         s.label = a.column->name;
         s.color = kColors[k++ % 6];
@@ -226,9 +248,46 @@ std::unique_ptr<io::AtomicFile> write_plot(const AllanOptions &o, const std::vec
             p.series.push_back(l);
         }
     }
-    auto f = std::make_unique<io::AtomicFile>(o.plot, std::cout);
+    auto f = std::make_unique<io::AtomicFile>(path, std::cout);
     svg::write_svg(f->stream(), p);
     return f;
+}
+
+// --plot: the columns grouped by unit, one SVG per unit; the names, for the header.
+std::vector<std::unique_ptr<io::AtomicFile>> write_plots(const AllanOptions &o,
+                                                         const std::vector<AxisResult> &axes,
+                                                         allan::Estimator e,
+                                                         std::vector<std::string> &lines) {
+    std::vector<std::string> units;
+    std::vector<std::vector<const AxisResult *>> groups;
+    for (const AxisResult &a : axes) {
+        const std::string u = deviation_unit(a);
+        const auto it = std::find(units.begin(), units.end(), u);
+        if (it == units.end()) {
+            units.push_back(u);
+            groups.push_back({&a});
+        } else {
+            groups[static_cast<std::size_t>(it - units.begin())].push_back(&a);
+        }
+    }
+    const auto dot = o.plot.find_last_of('.');
+    const auto slash = o.plot.find_last_of('/');
+    const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+    const std::string stem = has_ext ? o.plot.substr(0, dot) : o.plot;
+    const std::string ext = has_ext ? o.plot.substr(dot) : std::string();
+    std::vector<std::unique_ptr<io::AtomicFile>> files;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        std::string safe;
+        for (char c : units[g])
+            safe += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+        const std::string path = g == 0 ? o.plot : stem + "-" + safe + ext;
+        files.push_back(write_plot(o, path, groups[g], e));
+        std::string cols;
+        for (const AxisResult *a : groups[g])
+            cols += (cols.empty() ? "" : ", ") + a->column->name;
+        lines.push_back("plot: " + path + " (deviation in " + units[g] + "; " + cols + ")");
+    }
+    return files;
 }
 
 int execute(const AllanOptions &o, Context &ctx) {
@@ -347,7 +406,7 @@ int execute(const AllanOptions &o, Context &ctx) {
     t.comments.push_back(
         "units: tau_s in s; deviation, ci_*, v30_* in the column's rate unit (unit column)");
     for (const auto &a : axes)
-        for (auto &line : fit_lines(a))
+        for (auto &line : fit_lines(a, o.min_terms))
             t.comments.push_back(line);
     t.columns = {"axis",  "m",   "tau_s", "deviation", "unit",   "terms",
                  "alpha", "edf", "ci_lo", "ci_hi",     "v30_lo", "v30_hi"};
@@ -409,12 +468,15 @@ int execute(const AllanOptions &o, Context &ctx) {
         ds = std::make_unique<io::AtomicFile>(o.datasheet, ctx.out);
         io::write_datasheet(ds->stream(), d);
     }
-    std::unique_ptr<io::AtomicFile> plot;
+    std::vector<std::unique_ptr<io::AtomicFile>> plots;
     if (!o.plot.empty())
-        plot = write_plot(o, axes, *e);
+        plots = write_plots(o, axes, *e, t.comments);
     io::AtomicFile file(o.output, ctx.out);
     io::write_table(file.stream(), t, format);
-    io::commit_all({&file, ds.get(), plot.get()});
+    std::vector<io::AtomicFile *> all{&file, ds.get()};
+    for (auto &p : plots)
+        all.push_back(p.get());
+    io::commit_all(all);
     return kExitOk;
 }
 

@@ -923,11 +923,29 @@ NoiseParameters fit_noise(std::span<const Point> curve, Estimator e, std::int64_
     NoiseParameters out;
     if (e == Estimator::Mdev)
         return out;
-    std::vector<Point> c;
-    for (const Point &p : curve)
-        if (independent_clusters(p, e) >= min_terms && p.deviation > 0 && p.tau > 0)
+    std::vector<Point> c, all;
+    for (const Point &p : curve) {
+        if (!(p.deviation > 0 && p.tau > 0))
+            continue;
+        all.push_back(p);
+        if (independent_clusters(p, e) >= min_terms)
             c.push_back(p);
+        else if (!out.excluded_from_tau || p.tau < *out.excluded_from_tau)
+            out.excluded_from_tau = p.tau;
+    }
+    out.excluded_points = all.size() - c.size();
     std::sort(c.begin(), c.end(), [](const Point &a, const Point &b) { return a.tau < b.tau; });
+    std::sort(all.begin(), all.end(), [](const Point &a, const Point &b) { return a.tau < b.tau; });
+    // The first local minimum of the whole curve, reported when the kept points do not reach it.
+    for (std::size_t k = 1; k + 1 < all.size(); ++k)
+        if (all[k].deviation < all[k - 1].deviation && all[k + 1].deviation >= all[k].deviation) {
+            if (independent_clusters(all[k + 1], e) < min_terms) { // not confirmed by kept points
+                out.excluded_minimum_tau = all[k].tau;
+                out.excluded_minimum_deviation = all[k].deviation;
+                out.excluded_minimum_clusters = independent_clusters(all[k], e);
+            }
+            break;
+        }
     if (c.size() < 2)
         return out;
     std::vector<double> seg(c.size() - 1);

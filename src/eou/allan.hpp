@@ -162,6 +162,14 @@ struct NoiseParameters {
     std::optional<double> bias_instability;
     // Rate random walk K: sigma = K sqrt(tau / 3); value = sigma(3 s) in rate-units / sqrt(s).
     std::optional<SlopeFit> rate_random_walk;
+    // Why a figure may be missing: the points dropped for having fewer than min_terms
+    // independent clusters (count, smallest tau), and the first local minimum of the whole
+    // curve when the kept points do not show it (the point after it is dropped): its tau,
+    // deviation and independent clusters.
+    std::size_t excluded_points = 0;
+    std::optional<double> excluded_from_tau;
+    std::optional<double> excluded_minimum_tau, excluded_minimum_deviation;
+    double excluded_minimum_clusters = 0;
 };
 
 // sqrt(2 ln 2 / pi): the flicker floor of ADEV relative to the bias-instability coefficient B

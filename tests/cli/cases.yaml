@@ -459,3 +459,21 @@ cases:
     file_contains:
       - file: "{tmp}/r.md"
         contains: ["verdict (capability)", "| PASS |"]
+  # --- allan (docs/cli.md): why a minimum was not used, RRW or its absence, one unit per plot ---
+  - name: allan-says-why-a-minimum-was-not-used
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv]
+    exit: 0
+    stdout_contains: ["# gx: rate_random_walk = ", "# gy: bias instability: not used: the curve's minimum 0.0036538 deg/s at tau = 51.2 s (9 independent clusters) is confirmed only by longer taus with fewer than --min-terms 10 independent clusters", "# gy: rate random walk: not found", "# ax: bias instability: no interior minimum", "# ax: acceleration random walk: not found"]
+  - name: allan-lower-min-terms-uses-the-minimum
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv, -c, gy, --min-terms, "3"]
+    exit: 0
+    stdout_contains: ["# gy: bias_instability = ", "at tau = 51.2 s", "# gy: rate random walk: not found (no slope +1/2 region after the minimum at tau = 51.2 s"]
+  - name: allan-one-unit-per-plot
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv, --plot, "{tmp}/p.svg"]
+    exit: 0
+    stdout_contains: ["# plot: {tmp}/p.svg (deviation in deg/s; gx_dps, gy_dps)", "-m_s2.svg (deviation in m/s2; ax_mps2)"]
+    file_contains:
+      - file: "{tmp}/p.svg"
+        contains: ["deviation (deg/s)"]
+      - file: "{tmp}/p-m_s2.svg"
+        contains: ["deviation (m/s2)"]

@@ -1,6 +1,6 @@
 // Golden CLI cases of tests/cli/cases.yaml (style.md: the README example is itself a golden
-// test). Each case runs the built binary from the repository root; "{tmp}" in args and
-// file_contains names a fresh directory of the case.
+// test). Each case runs the built binary from the repository root; "{tmp}" in args, in the
+// expected substrings and in file_contains names a fresh directory of the case.
 #include "test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -47,11 +47,11 @@ TEST_P(CliGolden, Case) {
     EXPECT_EQ(r.exit_code, c.node["exit"].as<int>()) << where << "\nstderr: " << r.err;
     if (c.node["stderr_contains"])
         for (const auto& s : c.node["stderr_contains"])
-            EXPECT_NE(r.err.find(s.as<std::string>()), std::string::npos)
+            EXPECT_NE(r.err.find(expand(s.as<std::string>())), std::string::npos)
                 << where << ": stderr lacks \"" << s.as<std::string>() << "\"\nstderr: " << r.err;
     if (c.node["stdout_contains"])
         for (const auto& s : c.node["stdout_contains"])
-            EXPECT_NE(r.out.find(s.as<std::string>()), std::string::npos)
+            EXPECT_NE(r.out.find(expand(s.as<std::string>())), std::string::npos)
                 << where << ": stdout lacks \"" << s.as<std::string>() << "\"";
     if (c.node["stdout_empty"] && c.node["stdout_empty"].as<bool>()) EXPECT_EQ(r.out, "") << where;
     if (c.node["file_contains"])
