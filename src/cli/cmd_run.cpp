@@ -86,6 +86,7 @@ int execute(const RunOptions& o, Context& ctx) {
     io::SurveyCsvFile source(o.survey, ctx.in, o.well.read_options());
     io::SurveyCsvReader& reader = source.reader();
     for (const auto& w : reader.warnings()) ctx.warn(w);
+    const std::size_t header_warnings = reader.warnings().size();
     const Survey& survey = reader.header();
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
     CsvStations stations(source, bar);
@@ -236,6 +237,8 @@ int execute(const RunOptions& o, Context& ctx) {
     if (holding && selection.keep_last(held)) write(held, held_flags, held_terms);
     selection.finish();
     bar.finish();
+    // Warnings the reader can give only once it has seen the stations (depths that look like feet).
+    for (std::size_t i = header_warnings; i < reader.warnings().size(); ++i) ctx.warn(reader.warnings()[i]);
     rw.finish();
     file.commit();
     return kExitOk;

@@ -477,3 +477,30 @@ cases:
         contains: ["deviation (deg/s)"]
       - file: "{tmp}/p-m_s2.svg"
         contains: ["deviation (m/s2)"]
+  # --- vendor survey listings (docs/cli.md "Survey CSV") ---
+  - name: survey-vendor-space-aligned-with-preamble
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/space-aligned-m.txt, --columns, "md,north,east,sigma_n"]
+    exit: 0
+    stdout_contains: ["# survey: tests/data/vendor-listings/space-aligned-m.txt (4 stations, depths read in m)", "# well: A-12", "\n60,1.110466999,1.110466999,0.006824296394\n90,2.497837264,2.497837264,0.01022552648\n"]
+    stderr_contains: ["space-aligned-m.txt:6: columns computed by the survey program are not used (eou computes positions from md, inc, azi): '+N/-S (m)', '+E/-W (m)', 'DLS (\u00b0/30m)'"]
+  - name: survey-vendor-same-numbers-as-csv
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/space-aligned-m-as-csv.csv, --columns, "md,north,east,sigma_n"]
+    exit: 0
+    stdout_contains: ["\n60,1.110466999,1.110466999,0.006824296394\n90,2.497837264,2.497837264,0.01022552648\n"]
+  - name: survey-vendor-tab-brackets-feet
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/tab-ft.txt, --columns, "md,north"]
+    exit: 0
+    stdout_contains: ["(3 stations, depths read in ft)", "# well: B-2", "\nmd,north\n0,0\n28.6512,0.2462241363\n"]
+  - name: survey-vendor-feet-warning
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-unit-looks-like-feet.txt, --columns, md]
+    exit: 0
+    stdout_contains: ["depths read in m)", "\n376\n"]
+    stderr_contains: ["no-unit-looks-like-feet.txt: no depth unit is given (no --depth-unit, depth_unit metadata or unit in the MD column) and the course lengths (median 94) look like feet", "give --depth-unit ft if they are feet"]
+  - name: survey-vendor-feet-given-no-warning
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-unit-looks-like-feet.txt, --columns, md, --depth-unit, ft]
+    exit: 0
+    stdout_contains: ["depths read in ft)", "\n114.6048\n"]
+  - name: survey-vendor-error-shows-the-header
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-azimuth-column.txt]
+    exit: 2
+    stderr_contains: ["no-azimuth-column.txt:2:1: header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi, 'Azi (deg)' (the header read at line 2: 'Measured Depth', 'Inclination', 'Bearing (deg)', columns separated by blanks)"]

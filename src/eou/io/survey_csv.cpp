@@ -1,4 +1,5 @@
 #include "eou/io/survey_csv.hpp"
+#include "eou/io/table.hpp"
 #include "eou/io/text.hpp"
 
 #include "eou/geomag.hpp"
@@ -88,6 +89,133 @@ bool parse_double(const std::string& field, double& v) {
     return r.has_value();
 }
 
+bool starts_with_any(const std::string& s, std::initializer_list<const char*> prefixes) {
+    for (const char* p : prefixes)
+        if (s.rfind(p, 0) == 0) return true;
+    return false;
+}
+
+// Fields separated by runs of blanks (space-aligned vendor listings); columns 1-based.
+void split_blanks(std::string_view line, std::vector<CsvField>& out) {
+    out.clear();
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && csv_blank(line[i])) ++i;
+        if (i >= line.size()) break;
+        const std::size_t start = i;
+        while (i < line.size() && !csv_blank(line[i])) ++i;
+        out.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
+    }
+}
+
+// The column names of a blank-separated header line: split at runs of two or more blanks (or
+// tabs) when that gives several names, else at single blanks with a "(unit)" / "[unit]" group
+// joined to the name before it ("MD (m)", "Inc [deg]").
+std::vector<CsvField> header_names_blanks(std::string_view line) {
+    std::vector<CsvField> wide;
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && csv_blank(line[i])) ++i;
+        if (i >= line.size()) break;
+        const std::size_t start = i;
+        std::size_t end = i;
+        while (i < line.size()) {
+            if (line[i] == '\t') break;
+            if (line[i] == ' ' && i + 1 < line.size() && csv_blank(line[i + 1])) break;
+            if (line[i] == ' ' && i + 1 >= line.size()) break;
+            ++i;
+            end = i;
+        }
+        wide.push_back({line.substr(start, end - start), static_cast<int>(start) + 1});
+    }
+    if (wide.size() >= 3) return wide;
+    std::vector<CsvField> tokens, out;
+    split_blanks(line, tokens);
+    for (const CsvField& f : tokens) {
+        const char c = f.text.empty() ? ' ' : f.text.front();
+        if ((c == '(' || c == '[') && !out.empty()) {
+            const std::size_t b = static_cast<std::size_t>(out.back().column - 1);
+            const std::size_t e = static_cast<std::size_t>(f.column - 1) + f.text.size();
+            out.back().text = line.substr(b, e - b);
+        } else {
+            out.push_back(f);
+        }
+    }
+    return out;
+}
+
+// A vendor column name ("MD (m)", "Inc [°]", "+N/-S (m)", "Azimuth (grid)") as the canonical
+// name classify() knows ("md_m", "inc", "ns", "azi_grid"); `unit` gets the unit text.
+std::string canonical_name(const std::string& raw, std::string& unit) {
+    std::string s = trim(raw);
+    unit.clear();
+    for (const auto& [open, close] : {std::pair{'(', ')'}, std::pair{'[', ']'}}) {
+        const auto a = s.find(open);
+        const auto b = s.find(close, a == std::string::npos ? 0 : a);
+        if (a != std::string::npos && b != std::string::npos && b > a) {
+            unit = trim(s.substr(a + 1, b - a - 1));
+            s = trim(s.substr(0, a) + " " + s.substr(b + 1));
+        }
+    }
+    std::string name;
+    for (char c : lower(s)) {
+        if (c == ' ' || c == '.') {
+            if (!name.empty() && name.back() != '_') name += '_';
+        } else {
+            name += c;
+        }
+    }
+    while (!name.empty() && name.back() == '_') name.pop_back();
+    const std::string u = lower(unit);
+    if (name == "measured_depth" || name == "meas_depth") name = "md";
+    if (name == "inclination") name = "inc";
+    if (name == "azimuth") name = "azi";
+    if (name.rfind("azimuth_", 0) == 0) name = "azi_" + name.substr(8);
+    if (name == "azi_magnetic") name = "azi_mag";
+    if (u.empty()) return name;
+    if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return name + "_m";
+    if (u == "ft" || u == "feet" || u == "foot" || u == "ftus") return name + "_ft";
+    if (u == "usft" || u == "us ft" || u == "us_ft" || u == "sft") return name + "_usft";
+    if (u == "\xc2\xb0" || u == "deg" || u == "degrees" || u == "dega") return name;
+    if (u == "true" || u == "grid") return name + "_" + u;
+    if (u == "mag" || u == "magnetic") return name + "_mag";
+    return name + "_(" + u + ")"; // a unit eou does not read: classify() does not know the name
+}
+
+// Columns a survey program computes from md/inc/azi; not used, named in one warning.
+bool computed_column(const std::string& canonical) {
+    std::string n = canonical;
+    for (const char* suf : {"_m", "_ft", "_usft"})
+        if (ends_with(n, suf)) {
+            n.resize(n.size() - std::string(suf).size());
+            break;
+        }
+    if (const auto p = n.find("_("); p != std::string::npos) n.resize(p);
+    for (const char* c : {"+n/-s", "n/s", "ns", "north", "northing", "+e/-w", "e/w", "ew", "east",
+                          "easting", "dls", "dogleg", "dog_leg", "vs", "v_sec", "vsec",
+                          "vertical_section", "build", "br", "turn", "tr", "tf", "toolface",
+                          "closure", "closure_distance", "closure_azimuth", "cl", "course_length",
+                          "tvdss", "subsea", "ss_tvd", "tvd_ss", "local_n", "local_e"})
+        if (n == c) return true;
+    return false;
+}
+
+// "Company: ACME", "Well = X-1", "Survey Program<TAB>MWD": a preamble line of a vendor listing.
+bool preamble_pair(std::string_view t, std::string& key, std::string& value) {
+    std::size_t cut = t.find_first_of(":=\t");
+    if (cut == std::string_view::npos || cut == 0) {
+        key = trim(t);
+        value.clear();
+        return !key.empty() && std::isalpha(static_cast<unsigned char>(key.front()));
+    }
+    std::string k = trim(t.substr(0, cut));
+    if (k.empty() || !std::isalpha(static_cast<unsigned char>(k.front()))) return false;
+    key.clear();
+    for (char c : lower(k)) key += c == ' ' ? '_' : c;
+    value = trim(t.substr(cut + 1));
+    return true;
+}
+
 } // namespace
 
 std::optional<std::string> eou_table_command(std::string_view line) {
@@ -156,11 +284,35 @@ struct SurveyCsvReader::Impl {
     int lineno = 0; // of `line`, for SourceLocation (LineReader counts in 64 bits)
     std::vector<std::string> col_names;
     char delim = ',';
+    bool blanks = false; // space-aligned columns (a vendor listing)
+    bool unit_known = false; // depth unit from the command line, metadata or a column
+    std::vector<double> course_sample; // first course lengths read (m), for the feet check
+    std::string header_text; // the header line as read, for messages
     int idx_md = -1, idx_inc = -1, idx_azi = -1, idx_tvd = -1, idx_time = -1;
     double md_factor = 1.0, tvd_factor = 1.0;
     bool have_last = false, done = false;
     double last_md = 0, last_time = 0;
     std::size_t count = 0;
+
+    std::size_t preamble_lines = 0;
+    std::string preamble_first;
+
+    // Whether a non-comment line names an MD and an inclination column (a header), whatever
+    // its separators.
+    static bool looks_like_header(std::string_view t) {
+        std::vector<CsvField> f;
+        if (t.find(',') != std::string_view::npos) split_fields(t, ',', f);
+        else if (t.find(';') != std::string_view::npos) split_fields(t, ';', f);
+        else f = header_names_blanks(t);
+        bool md = false, inc = false;
+        for (const CsvField& x : f) {
+            std::string unit;
+            const ColumnInfo ci = classify(canonical_name(field_text(x.text), unit));
+            md = md || ci.col == Col::Md;
+            inc = inc || ci.col == Col::Inc;
+        }
+        return md && inc;
+    }
 
     Impl(std::istream& is, std::string name, const SurveyReadOptions& opt)
         : in(is), lines(is, name), options(opt) {
@@ -258,19 +410,63 @@ struct SurveyCsvReader::Impl {
                 metadata(t, true);
                 continue;
             }
+            // A vendor listing's preamble (Company, Field, Well, Survey Program, ...) before
+            // its header: carried into the metadata. A line with ',' or ';' and no "key:" is
+            // always taken as the header (so a CSV header keeps its own errors).
+            if (!eou_command && !looks_like_header(t)) {
+                std::string key, value;
+                const bool csv_like = t.find_first_of(",;") != std::string_view::npos &&
+                                      t.find(':') == std::string_view::npos;
+                if (!csv_like && preamble_lines < 200 && preamble_pair(t, key, value)) {
+                    ++preamble_lines;
+                    if (preamble_first.empty()) preamble_first = std::string(t);
+                    header.metadata.emplace_back(key, value);
+                    if (key == "depth_unit" || key == "depth_units" || key == "units" ||
+                        key == "depth_reference_unit") {
+                        if (auto u = parse_depth_unit(value)) meta_unit = u;
+                    }
+                    continue;
+                }
+            }
             have_header = true;
+            header_text = std::string(t);
             if (t.find(',') == std::string_view::npos) {
                 if (t.find(';') != std::string_view::npos) delim = ';';
                 else if (t.find('\t') != std::string_view::npos) delim = '\t';
+                else blanks = true;
             }
-            split_fields(line, delim, fields);
+            if (blanks) {
+                fields = header_names_blanks(line);
+            } else {
+                split_fields(line, delim, fields);
+                if (delim == '\t') // tab-aligned: runs of tabs between names
+                    for (const CsvField& f : fields)
+                        if (trim_view(f.text).empty()) {
+                            blanks = true;
+                            fields = header_names_blanks(line);
+                            break;
+                        }
+            }
+            std::vector<std::string> computed;
             std::optional<DepthUnit> md_unit_col, tvd_unit_col;
             std::optional<AzimuthReference> col_ref;
             std::size_t unused_columns = 0;
             for (std::size_t i = 0; i < fields.size(); ++i) {
                 col_names.push_back(field_text(fields[i].text));
                 const std::string& cname = col_names.back();
-                const ColumnInfo ci = classify(cname);
+                std::string unit;
+                const std::string canon = canonical_name(cname, unit);
+                ColumnInfo ci = classify(canon);
+                if (ci.col == Col::None && computed_column(canon)) {
+                    computed.push_back(cname);
+                    continue;
+                }
+                if (ci.col == Col::None && !unit.empty() &&
+                    (starts_with_any(canon, {"md_(", "inc_(", "azi_(", "tvd_(", "depth_("})))
+                    error(lineno, fields[i].column, cname,
+                          "column '" + cname + "': unit '" + unit +
+                              "' is not one eou reads; expected m, ft or usft for depths and "
+                              "degrees (deg, \xc2\xb0) for angles");
                 auto set = [&](int& idx, const char* what) {
                     if (idx >= 0) error(lineno, static_cast<int>(i + 1), cname, "column '" + cname + "': a second " + what + " column; expected one");
                     idx = static_cast<int>(i);
@@ -294,6 +490,17 @@ struct SurveyCsvReader::Impl {
                 warnings.push_back(header.source + ":" + std::to_string(lineno) + ": and " +
                                    std::to_string(unused_columns - kMaxErrors) +
                                    " more columns not used by eou");
+            if (!computed.empty()) {
+                std::string list;
+                for (const auto& c : computed) list += (list.empty() ? "'" : ", '") + c + "'";
+                warnings.push_back(header.source + ":" + std::to_string(lineno) +
+                                   ": columns computed by the survey program are not used (eou "
+                                   "computes positions from md, inc, azi): " + list);
+            }
+            std::string seen;
+            for (const auto& c : col_names) seen += (seen.empty() ? "'" : ", '") + c + "'";
+            const std::string saw = " (the header read at line " + std::to_string(lineno) + ": " +
+                                    seen + (blanks ? ", columns separated by blanks" : "") + ")";
             if (eou_command && (*eou_command == "run" || *eou_command == "batch")) {
                 warnings.push_back(header.source + ": a station table of 'eou " + *eou_command +
                                    "', read as a survey: md, inc, azi and tvd are used, its "
@@ -306,14 +513,15 @@ struct SurveyCsvReader::Impl {
                               " (its '# units:' line); a survey is read in m, ft or usft: "
                               "write it with --output-unit m or ft");
             }
-            if (idx_md < 0) error(lineno, 1, "md", "header has no MD column; expected one of md, md_m, md_ft, MD, depth");
-            if (idx_inc < 0) error(lineno, 1, "inc", "header has no inclination column; expected one of inc, incl, inc_deg, Inc");
-            if (idx_azi < 0) error(lineno, 1, "azi", "header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi");
+            if (idx_md < 0) error(lineno, 1, "md", "header has no MD column; expected one of md, md_m, md_ft, MD, depth, 'MD (m)'" + saw);
+            if (idx_inc < 0) error(lineno, 1, "inc", "header has no inclination column; expected one of inc, incl, inc_deg, Inc, 'Inc (deg)'" + saw);
+            if (idx_azi < 0) error(lineno, 1, "azi", "header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi, 'Azi (deg)'" + saw);
             // Depth unit: CLI > metadata > column suffix > metres.
             DepthUnit du = DepthUnit::Metre;
             if (options.depth_unit) du = *options.depth_unit;
             else if (meta_unit) du = *meta_unit;
             else if (md_unit_col) du = *md_unit_col;
+            unit_known = options.depth_unit || meta_unit || md_unit_col;
             depth_unit = du;
             md_factor = depth_unit_factor(du);
             tvd_factor = (!options.depth_unit && !meta_unit && tvd_unit_col) ? depth_unit_factor(*tvd_unit_col) : md_factor;
@@ -324,13 +532,21 @@ struct SurveyCsvReader::Impl {
         }
         if (in.bad() || lines.bad()) error(lineno, 0, "", "read error");
         if (!have_header && errors.empty())
-            error(lineno > 0 ? lineno : 1, 1, "", "no header row; expected a header such as md,inc,azi");
+            error(lineno > 0 ? lineno : 1, 1, "",
+                  "no header row; expected a header such as md,inc,azi or 'MD (m)  Inc (deg)  "
+                  "Azi (deg)'" +
+                      (preamble_first.empty()
+                           ? std::string()
+                           : " (" + std::to_string(preamble_lines) +
+                                 " lines were read as a preamble, the first: '" + preamble_first +
+                                 "')"));
         if (!errors.empty()) throw InputErrors(std::move(errors));
     }
 
     // One data row (in `line`); appends it to `out` unless an error has been seen.
     bool row(Survey& out) {
-        split_fields(line, delim, fields);
+        if (blanks) split_blanks(line, fields);
+        else split_fields(line, delim, fields);
         if (fields.size() != col_names.size()) {
             error(lineno, 1, "", "row has " + std::to_string(fields.size()) + " fields; the header has " + std::to_string(col_names.size()));
             return false;
@@ -369,6 +585,7 @@ struct SurveyCsvReader::Impl {
             error(lineno, column_of(idx_time), "time_s", "time_s = " + text_of(idx_time) + " is earlier than the previous station's; elapsed time must not decrease");
             return false;
         }
+        if (have_last && course_sample.size() < 1000) course_sample.push_back(md - last_md);
         have_last = true;
         last_md = md;
         last_time = time;
@@ -381,6 +598,21 @@ struct SurveyCsvReader::Impl {
         if (idx_time >= 0) out.time_s.push_back(time);
         out.line.push_back(lineno);
         return true;
+    }
+
+    // No unit given anywhere: metres. Course lengths of about 90-100 read as metres are rare
+    // (stations are usually 10-30 m apart) and are the 90-100 ft of a drill-pipe stand: warn.
+    void feet_check() {
+        if (unit_known || course_sample.size() < 3) return;
+        std::vector<double> c = course_sample;
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+        const double median = c[c.size() / 2];
+        if (median >= 85.0 && median <= 105.0)
+            warnings.push_back(header.source + ": no depth unit is given (no --depth-unit, "
+                               "depth_unit metadata or unit in the MD column) and the course "
+                               "lengths (median " + number_text(median, 4) +
+                               ") look like feet (one 90-100 ft stand per station); the depths "
+                               "are read as metres: give --depth-unit ft if they are feet");
     }
 
     std::size_t read(Survey& out, std::size_t max_stations) {
@@ -405,6 +637,7 @@ struct SurveyCsvReader::Impl {
         if (done) {
             if (in.bad() || lines.bad()) error(lineno, 0, "", "read error");
             else if (errors.empty() && count == 0) error(lineno, 1, "", "no stations; expected at least the tie-on row");
+            feet_check();
             if (!errors.empty()) throw InputErrors(std::move(errors));
         }
         return appended;
