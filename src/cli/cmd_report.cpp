@@ -1,11 +1,14 @@
 // eou report -- self-contained HTML (or Markdown + SVG) report of models along surveys, with
 // tolerances and, for several surveys with --diameter, the column-overlap section.
 #include "cli/app.hpp"
+#include "cli/batch_driver.hpp"
 #include "cli/overlap_io.hpp"
 #include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
+#include "eou/batch.hpp"
 #include "eou/error.hpp"
+#include "eou/io/inclinometer.hpp"
 #include "eou/io/atomic_file.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/survey_csv.hpp"
@@ -13,6 +16,7 @@
 #include "eou/report.hpp"
 #include "eou/tolerance.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -27,7 +31,8 @@ namespace eou::cli {
 namespace {
 
 struct ReportCliOptions {
-    std::vector<std::string> models, surveys, tolerances;
+    std::vector<std::string> models, surveys, tolerances, logs;
+    std::string input_format;
     std::string output, date, title;
     double sigma = 2.0;
     std::size_t ellipses = 10;
@@ -108,6 +113,66 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         in.surveys.push_back(std::move(s));
     }
 
+    // --logs: inclinometer logs, folders or globs read as eou batch reads them (the same file
+    // discovery, readers and fusion of repeat logs); each hole becomes one survey.
+    if (!o.logs.empty()) {
+        if (!o.surveys.empty())
+            throw Error("give --survey or --logs, not both (a site report is one survey per hole)");
+        std::vector<std::string> skipped;
+        const std::vector<std::string> files = collect_inputs(o.logs, "", &skipped);
+        if (!skipped.empty())
+            ctx.warn(std::to_string(skipped.size()) + " files written by eou skipped in the log "
+                     "folders (an earlier batch's tables or summary)");
+        if (files.empty())
+            throw InputError({o.logs.front(), 0, 0, ""}, "no log files found (*.csv, *.txt, *.log, *.dat)");
+        BatchOptions bo;
+        if (!o.input_format.empty())
+            bo.read.format = io::parse_log_format(o.input_format);
+        bo.sigma = o.sigma;
+        bo.cli_params = o.well.parameters();
+        bo.version = EOU_VERSION;
+        std::vector<std::pair<std::string, std::vector<std::string>>> holes; // in hole order
+        for (const auto &f : files) {
+            const io::LogHead head = io::read_log_head(f);
+            auto it = std::find_if(holes.begin(), holes.end(),
+                                   [&](const auto &h) { return h.first == head.hole; });
+            if (it == holes.end())
+                holes.push_back({head.hole, {f}});
+            else
+                it->second.push_back(f);
+        }
+        std::sort(holes.begin(), holes.end());
+        for (const auto &[hole, hole_files] : holes) {
+            std::vector<io::InclinometerLog> logs;
+            std::string bytes;
+            for (const auto &f : hole_files) {
+                logs.push_back(io::read_inclinometer_log_file(f, bo.read));
+                for (const auto &w : logs.back().warnings)
+                    ctx.warn(w);
+                bytes += file_bytes(f);
+            }
+            HoleRun hr = process_hole(hole, hole_files, std::move(logs), in.models.front().model, bo);
+            ReportSurvey rs;
+            rs.sha256 = sha256_hex(bytes);
+            for (const auto &f : hole_files)
+                rs.file += (rs.file.empty() ? "" : "; ") + f;
+            Survey &sv = rs.survey;
+            sv.source = rs.file;
+            sv.metadata.emplace_back("hole", hole);
+            for (const StationRow &r : hr.table.rows) {
+                sv.md.push_back(r.md);
+                sv.inc.push_back(r.inc);
+                sv.azi.push_back(r.azi);
+                sv.line.push_back(r.line);
+            }
+            in.surveys.push_back(std::move(rs));
+        }
+        in.site = true;
+        in.designs = o.policy.design_references(in.surveys.size(), o.well, ctx.in);
+    } else if (o.surveys.empty()) {
+        throw Error("give --survey FILE (repeatable) or --logs PATH (inclinometer logs or folders)");
+    }
+
     if (o.surveys.size() >= 2 && !o.overlap.diameter.empty()) {
         OverlapInputs oi = o.overlap;
         oi.surveys = o.surveys;
@@ -158,8 +223,13 @@ void add_report_command(CLI::App &app, Context &ctx) {
     cmd->add_option("--model,-m", o->models,
                     "Model file(s), overlaid in the plots (YAML, JSON, .ipm)")
         ->required();
-    cmd->add_option("--survey,-s", o->surveys, "Survey CSV file(s); several: overlap section")
-        ->required();
+    cmd->add_option("--survey,-s", o->surveys, "Survey CSV file(s); several: overlap section");
+    cmd->add_option("--logs", o->logs,
+                    "Inclinometer logs, folders (recursive) or globs, read as eou batch reads "
+                    "them: a site report with a summary table and a compact page per hole");
+    cmd->add_option("--input-format", o->input_format,
+                    "--logs: override format detection: survey, displacement or a0a180")
+        ->check(CLI::IsMember({"survey", "displacement", "a0a180"}));
     cmd->add_option("--tolerance,-t", o->tolerances,
                     "Tolerance AXIS=LIMIT (h, n, e, tvd; 5cm or 1:75 or 0.5%), repeatable");
     cmd->add_option("--output,-o", o->output,

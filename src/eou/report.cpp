@@ -125,6 +125,46 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         doc.table({"input", "file", "content", "hash"}, rows, "Inputs", "text");
     }
 
+    // Site summary: one row per hole, the first model, the report's tolerance rule.
+    if (in.site) {
+        std::vector<std::vector<std::string>> rows;
+        std::size_t failed = 0;
+        for (std::size_t s = 0; s < in.surveys.size(); ++s) {
+            const Run &r = runs[s][0];
+            const StationRow &top = r.rows.front(), &toe = r.rows.back();
+            const double depth = toe.md - top.md;
+            const double offset = std::hypot(toe.north, toe.east);
+            ToleranceCheck check(in.tolerances, in.tolerance_rule,
+                                 in.designs.empty() ? vertical_design() : in.designs.at(s));
+            for (const StationRow &row : r.rows)
+                check.add(row);
+            std::string hole = in.surveys[s].file;
+            for (const auto &[key, v] : in.surveys[s].survey.metadata)
+                if (key == "hole")
+                    hole = v;
+            const bool pass = check.pass();
+            failed += in.tolerances.empty() || pass ? 0 : 1;
+            rows.push_back({hole, fixed(depth, 2), fixed(offset, 3),
+                            offset > 0 ? "1:" + fixed(depth / offset, 0) : "—",
+                            fixed(toe.k_sigma.horizontal.major, 3),
+                            in.tolerances.empty() ? "—" : num(check.worst(), 3),
+                            in.tolerances.empty() ? "—" : pass ? "PASS" : "FAIL"});
+        }
+        std::string tols;
+        for (const auto &t : in.tolerances)
+            tols += (tols.empty() ? "" : ", ") + t.text;
+        doc.heading(2, "Site summary", "site");
+        doc.table({"hole", "depth (m)", "toe offset (m)", "verticality", ks + " semi-major at toe (m)",
+                   "worst utilisation", "verdict (" + std::string(policy_name(in.tolerance_rule.policy)) + ")"},
+                  rows,
+                  std::to_string(in.surveys.size()) + " holes, " + std::to_string(failed) +
+                      " failing; model " + in.models[0].model.info.short_name + "; tolerances " +
+                      (tols.empty() ? std::string("none") : tols) + "; policy: " +
+                      policy_description(in.tolerance_rule) +
+                      "; offsets from each hole's top station",
+                  "text");
+    }
+
     // Models.
     doc.heading(2, "Error models", "models");
     for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
@@ -161,7 +201,13 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         const Run &r0 = runs[s][0];
         const std::size_t n = sv.size();
         const std::string sname = in.surveys[s].file;
-        doc.heading(2, "Survey " + std::to_string(s + 1) + ": " + sname,
+        std::string hole_name;
+        for (const auto &[key, v] : sv.metadata)
+            if (key == "hole")
+                hole_name = v;
+        doc.heading(2,
+                    in.site && !hole_name.empty() ? "Hole " + hole_name + " (" + sname + ")"
+                                                  : "Survey " + std::to_string(s + 1) + ": " + sname,
                     "survey" + std::to_string(s + 1));
         double max_inc = 0;
         for (double x : sv.inc)
@@ -201,6 +247,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                         {"TVD", ToleranceAxis::Tvd},
                         {"horizontal semi-major", ToleranceAxis::Horizontal}};
         for (const Q &q : qs) {
+            if (in.site)
+                break; // compact hole page
             svg::Plot p;
             p.title = ks + " " + q.name + " vs MD — " + sname;
             p.x.label = "MD (m)";
@@ -288,7 +336,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         }
 
         // Vertical section along the azimuth of TD (north when TD is on the vertical).
-        {
+        if (!in.site) {
             const double tn = r0.rows.back().north, te = r0.rows.back().east;
             const double vs_az = (std::hypot(tn, te) > 1e-9) ? std::atan2(te, tn) : 0.0;
             const double un = std::cos(vs_az), ue = std::sin(vs_az);
@@ -353,8 +401,9 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         }
 
         // Error budget at TD.
-        doc.heading(3, "Error budget at TD (MD " + fixed(sv.md.back(), 2) + " m)");
-        for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
+        if (!in.site)
+            doc.heading(3, "Error budget at TD (MD " + fixed(sv.md.back(), 2) + " m)");
+        for (std::size_t mi = 0; mi < in.models.size() && !in.site; ++mi) {
             const Run &r = runs[s][mi];
             const StationRow &td = r.rows.back();
             const Cov6 tot = td.cov;
@@ -393,7 +442,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         }
 
         // Per-station table (first model).
-        {
+        if (!in.site) {
             doc.heading(3, "Station table, " + in.models[0].model.info.short_name + ", " + ks);
             std::vector<std::vector<std::string>> srows;
             for (const StationRow &row : r0.rows) {

@@ -51,6 +51,11 @@ struct ReportInputs {
     TimeBase time;
     std::string version, date, title = "Wellbore position uncertainty report";
     std::size_t ellipses = 10; // horizontal ellipses drawn in each plan view
+    // Site mode (`eou report --logs`, one survey per hole): a site summary table (hole, depth,
+    // toe offset, 1:X, worst utilisation, verdict of the first model) on the first page, and
+    // one compact section per hole (summary, plan view, tolerances; no per-axis sigma plots,
+    // vertical section, error budget or station table, which the batch tables carry).
+    bool site = false;
     std::optional<ReportOverlap> overlap;
     std::string overlap_note; // shown instead of the overlap section when it is absent
 };

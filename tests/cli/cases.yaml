@@ -504,3 +504,14 @@ cases:
     args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-azimuth-column.txt]
     exit: 2
     stderr_contains: ["no-azimuth-column.txt:2:1: header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi, 'Azi (deg)' (the header read at line 2: 'Measured Depth', 'Inclination', 'Bearing (deg)', columns separated by blanks)"]
+  # --- site reports from inclinometer logs (eou report --logs) ---
+  - name: report-site-from-inclinometer-folder
+    args: [report, -m, models/rst-inclinometer-probe.yaml, --logs, tests/data/inclinometer-forms, -t, "h=1:75", --date, D, -o, "{tmp}/site.md"]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/site.md"
+        contains: ["## Site summary", "*2 holes, 0 failing; model RST digital inclinometer probe", "| HA | 5.00 | 0.071 | 1:70 | 0.001 | 0.978 | PASS |", "| HD | 5.00 | 0.071 | 1:70 | 0.001 | 0.978 | PASS |", "## Hole HA (tests/data/inclinometer-forms/hole-a0a180.csv)"]
+  - name: report-logs-and-survey-refused
+    args: [report, -m, models/rst-inclinometer-probe.yaml, --logs, tests/data/inclinometer-forms, -s, tests/data/tolerance/vertical-20m.csv, -o, "{tmp}/r.md"]
+    exit: 2
+    stderr_contains: ["give --survey or --logs, not both"]

@@ -219,4 +219,47 @@ TEST(Report, BadInputsLeaveNoFile) {
     EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
+// eou report --logs: inclinometer logs read as eou batch reads them; a site summary table with
+// the batch summary's numbers and verdicts (same evaluator), then one compact section per hole
+// (summary, plan view, tolerances: one plot per hole).
+TEST(Report, SiteReportFromInclinometerLogs) {
+    const std::string dir = eou::test::temp_dir();
+    const auto r = run_cli({"report", "--model", source_path("models/rst-inclinometer-probe.yaml"),
+                            "--logs", source_path("tests/data/inclinometer-forms"), "--logs",
+                            source_path("tests/data/batch/a0a180_hand.csv"), "-t", "h=1:76",
+                            "--date", "D", "-o", dir + "/site.html"});
+    // h = 1:76: P7's worst utilisation is 0.99768 * 76/75 = 1.011 (FAIL); HA and HD 0.9915.
+    ASSERT_EQ(r.exit_code, 1) << r.err;
+    const std::string html = read_file(dir + "/site.html");
+    EXPECT_EQ(check_well_formed(html), "");
+    EXPECT_EQ(svgs(html).size(), 3u) << "one plan view per hole";
+    const auto site = html.find("Site summary");
+    ASSERT_NE(site, std::string::npos);
+    EXPECT_LT(site, html.find("Error models")) << "the site summary comes first";
+    for (const char *s : {"<td>HA</td><td>5.00</td><td>0.071</td><td>1:70</td>",
+                          "<td>HD</td><td>5.00</td><td>0.071</td><td>1:70</td>",
+                          "<td>P7</td><td>3.50</td><td>0.017</td><td>1:202</td>", "Hole HA",
+                          "verdict (as-built)"})
+        EXPECT_NE(html.find(s), std::string::npos) << s;
+    // The verdicts equal eou batch's for the same logs, model and tolerance.
+    const auto b = run_cli({"batch", source_path("tests/data/inclinometer-forms"),
+                            source_path("tests/data/batch/a0a180_hand.csv"), "--model",
+                            source_path("models/rst-inclinometer-probe.yaml"), "-t", "h=1:76",
+                            "--out-dir", dir + "/batch"});
+    EXPECT_EQ(b.exit_code, 1) << b.err;
+    const std::string summary = read_file(dir + "/batch/summary.csv");
+    auto row = [](const std::string &text, const std::string &start, const std::string &end) {
+        const auto p = text.find(start);
+        return p == std::string::npos ? std::string() : text.substr(p, text.find(end, p + 1) - p);
+    };
+    for (const char *hole : {"HA", "HD"}) {
+        EXPECT_NE(row(summary, std::string("\n") + hole + ",", "\n").find(",pass,as-built,"),
+                  std::string::npos) << hole;
+        EXPECT_NE(row(html, std::string("<td>") + hole + "</td>", "</tr>").find("PASS"),
+                  std::string::npos) << hole;
+    }
+    EXPECT_NE(row(summary, "\nP7,", "\n").find(",FAIL,as-built,"), std::string::npos);
+    EXPECT_NE(row(html, "<td>P7</td>", "</tr>").find("FAIL"), std::string::npos);
+}
+
 } // namespace
