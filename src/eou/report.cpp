@@ -11,6 +11,7 @@
 #include "eou/well.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -21,8 +22,26 @@ namespace {
 
 const char *const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-const char *color(std::size_t i) {
-    return kColors[i % (sizeof kColors / sizeof kColors[0])];
+// The first eight fixed; then distinct hues by the golden angle (20+ holes stay apart).
+std::string color(std::size_t i) {
+    const std::size_t n = sizeof kColors / sizeof kColors[0];
+    if (i < n)
+        return kColors[i];
+    const double h = std::fmod(static_cast<double>(i - n) * 137.508, 360.0);
+    const double l = (i % 2) ? 0.38 : 0.50, sat = 0.65;
+    const double c = (1 - std::fabs(2 * l - 1)) * sat, x = c * (1 - std::fabs(std::fmod(h / 60, 2) - 1));
+    const double m = l - c / 2;
+    double r = 0, g = 0, b = 0;
+    if (h < 60) r = c, g = x;
+    else if (h < 120) r = x, g = c;
+    else if (h < 180) g = c, b = x;
+    else if (h < 240) g = x, b = c;
+    else if (h < 300) r = x, b = c;
+    else r = c, b = x;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>((r + m) * 255 + 0.5),
+                  static_cast<int>((g + m) * 255 + 0.5), static_cast<int>((b + m) * 255 + 0.5));
+    return buf;
 }
 
 std::string num(double v, int digits = 6) {
@@ -163,6 +182,32 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                       policy_description(in.tolerance_rule) +
                       "; offsets from each hole's top station",
                   "text");
+        // Where every toe ended up relative to its head: one marker per hole.
+        svg::Plot p;
+        p.title = "Toe offsets from the head, every hole";
+        p.x.label = "east (m)";
+        p.y.label = "north (m)";
+        p.equal_aspect = true;
+        p.height = 560;
+        for (std::size_t s = 0; s < in.surveys.size(); ++s) {
+            svg::Series se;
+            se.label = rows[s][0];
+            se.color = color(s);
+            se.line = false;
+            se.markers = true;
+            se.x = {runs[s][0].rows.back().east};
+            se.y = {runs[s][0].rows.back().north};
+            p.series.push_back(std::move(se));
+        }
+        svg::Series head;
+        head.color = "#000000";
+        head.line = false;
+        head.markers = true;
+        head.x = {0.0};
+        head.y = {0.0};
+        head.label = "head (0, 0)";
+        p.series.push_back(std::move(head));
+        doc.plot(std::move(p), "Toe of every hole (north, east) from its own head, equal scales");
     }
 
     // Models.

@@ -263,20 +263,49 @@ void write_svg(std::ostream &out, const Plot &p) {
         longest = std::max(longest, chars);
         ++entries;
     }
-    const double lx = std::max(fx0 + 8, fx1 - 12 - (36 + 6.6 * static_cast<double>(longest)));
+    // Entries that do not fit one column of the frame's height go into more columns (right to
+    // left); past the frame's width the rest is summarised in a last "… and N more" entry, so
+    // the legend never leaves the frame (20+ holes or pairs).
+    const std::size_t per_col =
+        std::max<std::size_t>(1, static_cast<std::size_t>((fy0 - fy1 - 16) / 16));
+    if (entries > per_col) // several columns, perhaps a closing "… and N more"
+        longest = std::max(longest, 11 + std::to_string(entries).size());
+    const double entry_w = 42 + 6.6 * static_cast<double>(longest);
+    const std::size_t max_cols =
+        std::max<std::size_t>(1, static_cast<std::size_t>((fx1 - fx0 - 16) / entry_w));
+    const std::size_t cols = std::min(max_cols, (entries + per_col - 1) / std::max<std::size_t>(per_col, 1));
+    const std::size_t capacity = std::max<std::size_t>(cols, 1) * per_col;
+    const std::size_t shown = entries > capacity ? capacity - 1 : entries;
+    const std::size_t used_cols = std::max<std::size_t>(1, cols);
+    const std::size_t rows = std::min(per_col, entries > capacity ? per_col : (entries + used_cols - 1) / used_cols);
+    const std::size_t rows_used = used_cols == 1 ? std::min(per_col, entries) : rows;
+    const double lx0 = std::max(fx0 + 8, fx1 - 12 - (36 + 6.6 * static_cast<double>(longest)) -
+                                             entry_w * static_cast<double>(used_cols - 1));
     if (entries > 0)
-        out << "<rect x=\"" << num(lx - 6) << "\" y=\"" << num(fy1 + 4) << "\" width=\""
-            << num(std::min(fx1 - lx, 42 + 6.6 * static_cast<double>(longest))) << "\" height=\""
-            << num(16.0 * static_cast<double>(entries) + 6) << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
-    double ly = fy1 + 16;
+        out << "<rect x=\"" << num(lx0 - 6) << "\" y=\"" << num(fy1 + 4) << "\" width=\""
+            << num(std::min(fx1 - lx0, entry_w * static_cast<double>(used_cols))) << "\" height=\""
+            << num(16.0 * static_cast<double>(entries > capacity ? per_col : rows_used) + 6)
+            << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+    std::size_t k = 0;
+    const std::size_t col_rows = entries > capacity ? per_col : rows_used;
     for (const Series &s : p.series) {
         if (s.label.empty())
             continue;
+        if (k >= shown)
+            break;
+        const double lx = lx0 + entry_w * static_cast<double>(k / col_rows);
+        const double ly = fy1 + 16 + 16.0 * static_cast<double>(k % col_rows);
         out << "<line x1=\"" << lx << "\" y1=\"" << ly - 4 << "\" x2=\"" << lx + 24 << "\" y2=\""
             << ly - 4 << "\" stroke=\"" << esc(s.color) << "\" stroke-width=\"2\""
             << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
         out << "<text x=\"" << lx + 30 << "\" y=\"" << ly << "\">" << esc(s.label) << "</text>\n";
-        ly += 16;
+        ++k;
+    }
+    if (shown < entries) {
+        const double lx = lx0 + entry_w * static_cast<double>(shown / col_rows);
+        const double ly = fy1 + 16 + 16.0 * static_cast<double>(shown % col_rows);
+        out << "<text x=\"" << lx + 30 << "\" y=\"" << ly << "\">\u2026 and "
+            << entries - shown << " more</text>\n";
     }
     out << "</svg>\n";
 }

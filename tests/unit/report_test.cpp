@@ -2,12 +2,14 @@
 // plot has axes, ticks and labels, Markdown mode writes standalone SVG files, the overlap
 // section appears for several surveys, tolerances drive the exit code, the small example is a
 // golden file modulo the date, version and source folder, bad inputs exit 2 with no file left.
+#include "eou/svg_plot.hpp"
 #include "test_util.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,7 +234,7 @@ TEST(Report, SiteReportFromInclinometerLogs) {
     ASSERT_EQ(r.exit_code, 1) << r.err;
     const std::string html = read_file(dir + "/site.html");
     EXPECT_EQ(check_well_formed(html), "");
-    EXPECT_EQ(svgs(html).size(), 3u) << "one plan view per hole";
+    EXPECT_EQ(svgs(html).size(), 4u) << "the site's toe offsets, then one plan view per hole";
     const auto site = html.find("Site summary");
     ASSERT_NE(site, std::string::npos);
     EXPECT_LT(site, html.find("Error models")) << "the site summary comes first";
@@ -260,6 +262,44 @@ TEST(Report, SiteReportFromInclinometerLogs) {
     }
     EXPECT_NE(row(summary, "\nP7,", "\n").find(",FAIL,as-built,"), std::string::npos);
     EXPECT_NE(row(html, "<td>P7</td>", "</tr>").find("FAIL"), std::string::npos);
+}
+
+// Legends of plots with many series (20+ holes or pairs) stay inside the frame: more columns,
+// then "… and N more"; every entry shown is inside the frame.
+TEST(ReportPlots, LegendOfManySeriesStaysInTheFrame) {
+    for (const std::size_t n : {3u, 24u, 200u}) {
+        eou::svg::Plot p;
+        p.x.label = "x";
+        p.y.label = "y";
+        for (std::size_t i = 0; i < n; ++i) {
+            eou::svg::Series s;
+            s.label = "hole C" + std::to_string(i + 1);
+            s.x = {0.0, 1.0};
+            s.y = {0.0, static_cast<double>(i)};
+            p.series.push_back(s);
+        }
+        std::ostringstream o;
+        eou::svg::write_svg(o, p);
+        const std::string svg = o.str();
+        std::smatch m;
+        ASSERT_TRUE(std::regex_search(svg, m, std::regex("<rect x=\"([0-9.]+)\" y=\"([0-9.]+)\" width=\"([0-9.]+)\" height=\"([0-9.]+)\" fill=\"none\" stroke=\"black\"/>")));
+        const double x0 = std::stod(m[1]), y0 = std::stod(m[2]);
+        const double x1 = x0 + std::stod(m[3]), y1 = y0 + std::stod(m[4]);
+        std::size_t labels = 0;
+        const std::regex text("<text x=\"([0-9.]+)\" y=\"([0-9.]+)\">(hole C[0-9]+|\u2026 and [0-9]+ more)</text>");
+        for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator(); ++it) {
+            const double x = std::stod((*it)[1]), y = std::stod((*it)[2]);
+            EXPECT_GE(x, x0) << n;
+            std::size_t chars = 0;
+            for (unsigned char c : (*it)[3].str()) chars += (c & 0xC0) != 0x80;
+            EXPECT_LE(x + 6.6 * static_cast<double>(chars), x1 + 1) << n << " " << (*it)[3];
+            EXPECT_GT(y, y0) << n;
+            EXPECT_LT(y, y1) << n;
+            ++labels;
+        }
+        if (n <= 24) EXPECT_EQ(labels, n) << "every entry fits";
+        else EXPECT_NE(svg.find("more</text>"), std::string::npos);
+    }
 }
 
 } // namespace
