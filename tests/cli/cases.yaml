@@ -515,3 +515,10 @@ cases:
     args: [report, -m, models/rst-inclinometer-probe.yaml, --logs, tests/data/inclinometer-forms, -s, tests/data/tolerance/vertical-20m.csv, -o, "{tmp}/r.md"]
     exit: 2
     stderr_contains: ["give --survey or --logs, not both"]
+  - name: report-judges-a-hole-table-as-built
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/batch-rerun/run-c7.csv, -t, "h=1:75", --date, D, -o, "{tmp}/r.md"]
+    exit: 1
+    stderr_contains: ["a station table of 'eou run', read as a survey"]
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["| RST digital inclinometer probe (RST Instruments) | h=1:75 | 1.334 | 1.00 | FAIL |"]

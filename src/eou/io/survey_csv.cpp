@@ -457,7 +457,7 @@ struct SurveyCsvReader::Impl {
                 std::string unit;
                 const std::string canon = canonical_name(cname, unit);
                 ColumnInfo ci = classify(canon);
-                if (ci.col == Col::None && computed_column(canon)) {
+                if (ci.col == Col::None && computed_column(canon) && !eou_command) {
                     computed.push_back(cname);
                     continue;
                 }
