@@ -134,16 +134,6 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                {"sigma", in.sigma_text},
                {"frame", "NEV, true north, vertical down; positions by minimum curvature; m, deg"}},
               "", "text");
-    {
-        std::vector<std::vector<std::string>> rows;
-        for (const auto &m : in.models)
-            rows.push_back({"model", m.file, m.model.info.short_name, "model hash " + m.hash});
-        for (const auto &s : in.surveys)
-            rows.push_back({"survey", s.file, std::to_string(s.survey.size()) + " stations",
-                            "SHA-256 " + s.sha256});
-        doc.table({"input", "file", "content", "hash"}, rows, "Inputs", "text");
-    }
-
     // Site summary: one row per hole, the first model, the report's tolerance rule.
     if (in.site) {
         std::vector<std::vector<std::string>> rows;
@@ -210,6 +200,17 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         doc.plot(std::move(p), "Toe of every hole (north, east) from its own head, equal scales");
     }
 
+    // Inputs (after the site summary, which stays on the first page).
+    {
+        std::vector<std::vector<std::string>> rows;
+        for (const auto &m : in.models)
+            rows.push_back({"model", m.file, m.model.info.short_name, "model hash " + m.hash});
+        for (const auto &s : in.surveys)
+            rows.push_back({"survey", s.file, std::to_string(s.survey.size()) + " stations",
+                            "SHA-256 " + s.sha256});
+        doc.table({"input", "file", "content", "hash"}, rows, "Inputs", "text");
+    }
+
     // Models.
     doc.heading(2, "Error models", "models");
     for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
@@ -253,7 +254,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         doc.heading(2,
                     in.site && !hole_name.empty() ? "Hole " + hole_name + " (" + sname + ")"
                                                   : "Survey " + std::to_string(s + 1) + ": " + sname,
-                    "survey" + std::to_string(s + 1));
+                    // site reports: one printed page per hole (report_doc.hpp CSS)
+                    (in.site ? "hole" : "survey") + std::to_string(s + 1));
         double max_inc = 0;
         for (double x : sv.inc)
             max_inc = std::max(max_inc, x);

@@ -151,7 +151,8 @@ private:
                ".pass { color: #1a7f1a; font-weight: bold; }\n"
                ".fail { color: #b00; font-weight: bold; }\n"
                ".note { font-size: 9pt; color: #444; }\n"
-               "@media print { body { padding: 0; } h2 { page-break-before: auto; } }\n";
+               "@media print { body { padding: 0; } h2 { page-break-before: auto; } "
+               "h2[id^=\"hole\"] { page-break-before: always; } }\n";
     }
 
     bool html_;
