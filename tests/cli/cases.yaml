@@ -522,3 +522,8 @@ cases:
     file_contains:
       - file: "{tmp}/r.md"
         contains: ["| RST digital inclinometer probe (RST Instruments) | h=1:75 | 1.334 | 1.00 | FAIL |"]
+  - name: run-stations-every-length-irregular
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, "-", --stations, "every:10m", --columns, md]
+    stdin: "md,inc,azi\n0,0,0\n7,0,0\n12,0,0\n29,0,0\n31,0,0\n45,0,0\n"
+    exit: 0
+    stdout_contains: ["\nmd\n0\n12\n29\n31\n45\n"]
