@@ -2,6 +2,7 @@
 // library: eou/batch.hpp).
 #include "cli/app.hpp"
 #include "cli/progress.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "cli/batch_driver.hpp"
@@ -20,6 +21,7 @@
 #include <iostream>
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,10 +34,12 @@ constexpr const char* kDefaultModel = "models/rst-inclinometer-probe.yaml";
 struct BatchCliOptions {
     std::vector<std::string> inputs, tolerances;
     std::string model, out_dir = ".", format = "csv", input_format, fuse = "inverse-variance",
-                       probe_units = "sin", method = "min-curvature";
+                       probe_units = "sin", method = "min-curvature", reading_depth = "top-wheel";
+    std::optional<double> wheel_base;
     double sigma = 2.0, outlier_sigma = 2.0, a_axis_azimuth = 0.0, probe_constant = 25000.0, checksum_limit = 3.0;
     unsigned jobs = 0;
     WellOptions well;
+    ToleranceOptions policy;
 };
 
 // The bundled model: ./models/..., else next to the binary (<bin>/../models, <bin>/../../models).
@@ -60,11 +64,16 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     bo.read.probe_constant = o.probe_constant;
     bo.read.probe_units = o.probe_units == "deg" ? io::ProbeUnits::Degrees : io::ProbeUnits::SinG;
     bo.read.checksum_limit = o.checksum_limit;
+    if (o.wheel_base && !(*o.wheel_base > 0)) throw Error("--wheel-base must be > 0 (m)");
+    bo.read.wheel_base = o.wheel_base;
+    bo.read.reading_depth = o.reading_depth == "bottom-wheel" ? io::ReadingDepth::BottomWheel
+                                                               : io::ReadingDepth::TopWheel;
     bo.fuse = *parse_fuse_scheme(o.fuse);
     if (!(o.outlier_sigma > 0)) throw Error("--outlier-sigma must be > 0");
     bo.outlier_k = o.outlier_sigma;
     for (const auto& t : o.tolerances) bo.tolerances.push_back(parse_tolerance(t));
     bo.sigma = o.sigma;
+    bo.tolerance_rule.policy = o.policy.parsed_policy();
     driver.jobs = o.jobs;
     driver.out_dir = o.out_dir;
     driver.markdown = o.format == "md" || o.format == "markdown";
@@ -85,8 +94,24 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     io::OutputFolder folder(o.out_dir);
     io::AtomicFileSet outputs;
     driver.outputs = &outputs;
-    const std::vector<std::string> files = collect_inputs(o.inputs, o.out_dir);
-    if (files.empty()) throw InputError({o.inputs.front(), 0, 0, ""}, "no log files found (*.csv, *.txt, *.log, *.dat)");
+    std::vector<std::string> skipped;
+    const std::vector<std::string> files = collect_inputs(o.inputs, o.out_dir, &skipped);
+    std::string skipped_text;
+    if (!skipped.empty()) {
+        std::sort(skipped.begin(), skipped.end());
+        skipped_text = std::to_string(skipped.size()) + " file" + (skipped.size() == 1 ? "" : "s") +
+                       " in the input folders written by eou (an earlier batch's per-hole "
+                       "tables or summary, or eou run output) skipped: ";
+        for (std::size_t i = 0; i < skipped.size() && i < 5; ++i)
+            skipped_text += (i ? ", " : "") + skipped[i];
+        if (skipped.size() > 5) skipped_text += " and " + std::to_string(skipped.size() - 5) + " more";
+        skipped_text += "; name a per-hole table as a file to read it as a survey";
+    }
+    if (files.empty())
+        throw InputError({o.inputs.front(), 0, 0, ""},
+                         "no log files found (*.csv, *.txt, *.log, *.dat)" +
+                             (skipped_text.empty() ? std::string() : "; " + skipped_text));
+    if (!skipped_text.empty()) ctx.warn(skipped_text);
 
     Progress bar(ctx.err, "holes");
     auto progress = [&](std::size_t done, std::size_t total) { bar.update(done, total); };
@@ -121,10 +146,13 @@ void add_batch_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--a-axis-azimuth", o->a_axis_azimuth, "Azimuth of the probe A+ axis, degrees clockwise from north")->capture_default_str();
     cmd->add_option("--probe-constant", o->probe_constant, "a0a180: reading = G*sin(tilt); G")->capture_default_str();
     cmd->add_option("--probe-units", o->probe_units, "a0a180 readings: sin (G*sin tilt) or deg")->check(CLI::IsMember({"sin", "deg"}))->capture_default_str();
+    cmd->add_option("--wheel-base", o->wheel_base, "a0a180: probe wheel base L in m, the length of one reading's interval (default: the smallest depth spacing of the log)");
+    cmd->add_option("--reading-depth", o->reading_depth, "a0a180: the depth of a reading is that of the probe's top-wheel (interval hangs below it) or bottom-wheel (interval above it); docs/inclinometer.md")->check(CLI::IsMember({"top-wheel", "bottom-wheel"}))->capture_default_str();
     cmd->add_option("--checksum-limit", o->checksum_limit, "a0a180: flag readings whose checksum deviates more than this many sigma")->capture_default_str();
     cmd->add_option("--fuse", o->fuse, "Repeat logs of one hole: inverse-variance (Eqs. 3.39-3.40), equal, linear, quadratic or cubic (Table 4.30)")->check(CLI::IsMember({"inverse-variance", "equal", "linear", "quadratic", "cubic"}))->capture_default_str();
     cmd->add_option("--outlier-sigma", o->outlier_sigma, "Repeat logs: report readings beyond K sigma of the other logs (thesis 3.6.2: 2; with pure noise 2 flags ~9 % of readings)")->capture_default_str();
     cmd->add_option("--method", o->method, "Position method: min-curvature or balanced-tangential")->check(CLI::IsMember({"min-curvature", "balanced-tangential"}))->capture_default_str();
+    o->policy.add(*cmd, false);
     o->well.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

@@ -2,6 +2,7 @@
 #include "cli/app.hpp"
 #include "cli/parallel.hpp"
 #include "cli/program_options.hpp"
+#include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/compare.hpp"
@@ -34,6 +35,7 @@ struct CompareCli {
     unsigned jobs = 2;
     std::string filtered_azimuth;
     WellOptions well;
+    ToleranceOptions policy;
 };
 
 int execute(const CompareCli& o, Context& ctx) {
@@ -46,6 +48,7 @@ int execute(const CompareCli& o, Context& ctx) {
     opt.sigma = o.sigma;
     opt.metric = o.metric == "axis" ? HorizontalMetric::Axis : HorizontalMetric::SemiMajor;
     opt.budget = o.budget;
+    opt.policy = o.policy.parsed_policy();
     opt.cli = o.well.parameters();
     opt.time = o.well.time_base();
     const unsigned threads = std::max(1u, o.jobs);
@@ -54,9 +57,11 @@ int execute(const CompareCli& o, Context& ctx) {
     std::vector<std::string> labels;
     std::optional<FilteredAzimuth> filtered;
     if (!o.filtered_azimuth.empty()) filtered = parse_filtered_azimuth(o.filtered_azimuth);
+    std::vector<std::string> paths; // the file of each row label, for the header
     for (const auto& m : o.models) {
         models.push_back(io::load_model_file(m));
-        labels.push_back(m);
+        labels.push_back(models.back().info.short_name);
+        paths.push_back(m);
         for (const auto& w : models.back().load_warnings) ctx.warn(w);
         // --filtered-azimuth: every model with gyro drift/random-walk terms also gets a row with
         // those terms replaced by the filter's random azimuth error, so both rank side by side.
@@ -65,7 +70,9 @@ int execute(const CompareCli& o, Context& ctx) {
             try {
                 ToolModel f = apply_filtered_azimuth(models.back(), *filtered, replaced);
                 models.push_back(std::move(f));
-                labels.push_back(m + " (filtered " + o.filtered_azimuth + ")");
+                labels.push_back(models.back().info.short_name + " (filtered " +
+                                 o.filtered_azimuth + ")");
+                paths.push_back(m);
             } catch (const ModelError&) {
                 // No gyro terms to replace: the model is compared unfiltered only.
             }
@@ -74,6 +81,14 @@ int execute(const CompareCli& o, Context& ctx) {
     if (filtered && models.size() == o.models.size())
         throw Error("--filtered-azimuth " + o.filtered_azimuth + ": none of the models has gyro "
                     "drift or random-walk terms for a filter to replace");
+    // Model short names label the rows; two files with one short name are told apart by path.
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        for (std::size_t j = 0; j < labels.size(); ++j)
+            if (i != j && models[i].info.short_name == models[j].info.short_name &&
+                paths[i] != paths[j]) {
+                labels[i] += " [" + paths[i] + "]";
+                break;
+            }
     // Survey programs (docs/survey-program.md): each is one candidate, like a model.
     std::vector<ProgramSpec> specs;
     for (const auto& p : o.programs) specs.push_back(read_program_spec(p, {}));
@@ -90,6 +105,7 @@ int execute(const CompareCli& o, Context& ctx) {
                 survey_paths.push_back(sp.file.survey);
     if (survey_paths.empty())
         throw Error("no survey; expected --survey FILE (repeatable) or survey: in the programs");
+    opt.designs = o.policy.design_references(survey_paths.size(), o.well, ctx.in);
     std::vector<Survey> surveys;
     std::optional<io::DepthUnit> unit;
     for (const auto& s : survey_paths) {
@@ -110,7 +126,7 @@ int execute(const CompareCli& o, Context& ctx) {
     for (std::size_t i = 0; i < specs.size(); ++i) {
         loaded.push_back(load_program_tools(specs[i], io::depth_unit_factor(*unit), ctx));
         tools.push_back(loaded.back().tools);
-        labels.push_back(o.programs[i]);
+        labels.push_back(loaded.back().program_name);
     }
     const auto rows = compare_all(tools, labels, surveys, tol, opt,
                                   [threads](std::size_t n, const std::function<void(std::size_t)>& work) {
@@ -119,17 +135,36 @@ int execute(const CompareCli& o, Context& ctx) {
 
     io::Table t;
     t.comments.push_back(std::string("eou ") + EOU_VERSION + " compare");
+    for (std::size_t i = 0; i < models.size(); ++i)
+        t.comments.push_back("model " + labels[i] + ": id " + models[i].info.id +
+                             (models[i].info.revision.empty() ? "" : ", revision " + models[i].info.revision) +
+                             ", from " + paths[i]);
+    for (std::size_t i = 0; i < loaded.size(); ++i) {
+        std::string legs;
+        for (const ToolLeg& l : loaded[i].tools.legs)
+            legs += (legs.empty() ? "" : ", ") + l.model->info.short_name + " to " +
+                    (std::isinf(l.to_md) ? std::string("end")
+                                         : io::number_text(l.to_md / ou.metres, 10) + " " + ou.name);
+        t.comments.push_back("program " + labels[models.size() + i] + ": " +
+                             std::to_string(loaded[i].tools.legs.size()) + " legs (" + legs +
+                             "), from " + o.programs[i]);
+    }
     std::string ts = "tolerances:";
     for (const auto& x : tol) ts += " " + x.text;
     t.comments.push_back(ts + " (all must hold at every station; h judged on the " +
                          (opt.metric == HorizontalMetric::Axis ? "N and E axes" : "horizontal ellipse semi-major axis") + ")");
-    t.comments.push_back("tolerance policy: " + policy_description({opt.policy, opt.metric}));
+    if (opt.designs.empty())
+        t.comments.push_back("tolerance policy: " + policy_description({opt.policy, opt.metric}));
+    else
+        for (std::size_t i = 0; i < opt.designs.size(); ++i)
+            t.comments.push_back("tolerance policy, survey " + survey_paths[i] + ": " +
+                                 policy_description({opt.policy, opt.metric}, opt.designs[i]));
     t.comments.push_back("sigma: " + sigma_label(o.sigma));
     t.comments.push_back("units: td, n, e, tvd, horiz_major, first_exceeded_md in " + ou.name +
                          "; worst_utilisation = max over stations of value / limit");
     t.comments.push_back("rows: best first (PASS before FAIL, then lower worst utilisation)");
     t.columns = {"model", "survey", "td", "n", "e", "tvd", "horiz_major", "worst_utilisation",
-                 "worst_tolerance", "first_exceeded_md", "verdict"};
+                 "worst_tolerance", "first_exceeded_md", "verdict", "policy"};
     if (o.budget)
         for (int i = 1; i <= 5; ++i) {
             t.columns.push_back("term_" + std::to_string(i));
@@ -146,6 +181,7 @@ int execute(const CompareCli& o, Context& ctx) {
         if (r.first_exceeded_md) c.push_back(*r.first_exceeded_md / lu);
         else c.push_back(std::monostate{});
         c.push_back(std::string(r.pass ? "PASS" : "FAIL"));
+        c.push_back(std::string(policy_name(opt.policy)));
         if (o.budget)
             for (std::size_t i = 0; i < 5; ++i) {
                 if (i < r.budget.size()) {
@@ -186,6 +222,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Also rank each gyro model with its drift/random-walk terms replaced by a random "
                     "azimuth term of this 1-sigma (0.25deg) or of an 'eou ekf --result' file");
+    o->policy.add(*cmd);
     o->well.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }

@@ -46,6 +46,8 @@ struct RunOptions {
     std::string filtered_azimuth;
     std::string program;              // --program FILE
     std::vector<std::string> legs;    // --leg MODEL:TO_MD
+    std::string columns, stations = "all"; // --columns, --stations (docs/cli.md "eou run")
+    int precision = 10;                    // significant digits
     WellOptions well;
     FollowOptions live; // --follow, --idle-timeout, --on-error, --tolerance, --alert-exec
 };
@@ -151,6 +153,10 @@ int execute(const RunOptions& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    if (o.precision < 1 || o.precision > 17)
+        throw Error("--precision " + std::to_string(o.precision) +
+                    ": expected 1 to 17 significant digits");
+    io::StationSelection selection(o.stations, ou.metres);
     const PositionMethod method = o.method == "balanced-tangential" ? PositionMethod::BalancedTangential
                                                                     : PositionMethod::MinimumCurvature;
     const WellParameters cli_params = o.well.parameters();
@@ -233,6 +239,7 @@ int execute(const RunOptions& o, Context& ctx) {
     if (sidetrack) loaded = sidetrack_header_tools(*side, spec);
     const WellTools tools = sidetrack ? side->well.tools : spec.given ? loaded.tools : WellTools(*single);
     const ToolModel& model = tools.first_model();
+    const std::size_t header_warnings = reader ? reader->warnings().size() : 0;
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
     progress = &bar;
     std::unique_ptr<StationSource> stations;
@@ -316,14 +323,18 @@ int execute(const RunOptions& o, Context& ctx) {
     header.push_back(std::string("method: ") +
                      (method == PositionMethod::MinimumCurvature ? "minimum curvature" : "balanced tangential") +
                      " positions; ISCWSA balanced-tangential derivatives for the covariance");
+    // Covariances in the output unit squared (m2 by default), named in the units line.
     if (o.per_term) {
-        header.push_back("units: md in " + ou.name + "; cov_* in m2 (1 sigma)");
+        header.push_back("units: md in " + ou.name + "; cov_* in " + ou.name + "2 (1 sigma)");
         header.push_back("rows: one per station and term, then TOTAL");
     } else {
         header.push_back("sigma: " + sigma_label(o.sigma));
-        header.push_back(io::station_units_line(ou.name, true));
+        header.push_back(io::station_units_line(ou.name, true, ou.name));
         for (const auto& line : live.header_lines(num_text(o.sigma))) header.push_back(line);
     }
+    if (!selection.all()) header.push_back("stations: " + selection.description());
+    if (o.precision != 10)
+        header.push_back("precision: " + std::to_string(o.precision) + " significant digits");
 
     std::vector<std::string> columns;
     if (o.per_term) {
@@ -355,12 +366,59 @@ int execute(const RunOptions& o, Context& ctx) {
     std::ostream& os = file.stream();
     io::TableWriter::Options wo;
     wo.reject_non_finite = true;
+    wo.significant_digits = o.precision;
+    wo.select = io::split_list(o.columns);
+    if (!o.columns.empty() && wo.select.empty()) throw Error("--columns: no column named");
+    wo.aliases = io::station_column_aliases();
     io::TableWriter rw(os, format, header, columns, wo);
     if (input) input->before_wait = [&rw] { rw.flush_rows(); };
     AlertExec alert_exec(o.live.alert_exec, ctx);
     std::vector<LiveTolerance::Alert> alerts;
     bool exceeded = false;
-    const double lu = ou.metres;
+    const double lu = ou.metres, cu2 = ou.metres * ou.metres;
+    // One station's rows; terms: 6 per term then the 6 of TOTAL (per-term format only).
+    auto write = [&](const StationRow& r, std::uint8_t vf, const std::string& status,
+                     const std::vector<double>& terms) {
+        if (o.per_term) {
+            const std::size_t nt = run.terms().size();
+            for (std::size_t t = 0; t <= nt; ++t) {
+                if (t == nt && tools.tie_on.has_cov) {
+                    const Cov6& c = tools.tie_on.cov;
+                    rw.begin_row();
+                    rw.number(r.md / lu);
+                    if (spec.given) rw.text("");
+                    rw.text("TIE-ON");
+                    for (double v : {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev}) rw.number(v / cu2);
+                    rw.end_row();
+                }
+                rw.begin_row();
+                rw.number(r.md / lu);
+                if (spec.given) {
+                    const std::size_t leg = t < nt ? run.term_leg(t) : 0;
+                    rw.text(t == nt                      ? std::string()
+                            : leg == WellRun::kWholeWell ? std::string("well")
+                                                         : std::to_string(leg + 1));
+                }
+                rw.text(t < nt ? run.terms()[t]->code : std::string("TOTAL"));
+                for (int comp = 0; comp < 6; ++comp) rw.number(terms[6 * t + comp] / cu2);
+                rw.end_row();
+            }
+            return;
+        }
+        rw.begin_row();
+        io::write_station_cells(rw, r, lu, true, lu);
+        if (spec.given) rw.text(std::to_string(r.leg + 1));
+        rw.text(ValidityCheck::names(vf));
+        if (live.active()) rw.text(status);
+        rw.end_row();
+    };
+    // --stations: a row is written once the next one has arrived (the last is known only at
+    // the end of the input).
+    StationRow held;
+    std::uint8_t held_flags = 0;
+    std::string held_status;
+    bool holding = false;
+    std::vector<double> cur_terms, held_terms;
     WellRun::Block b;
     try {
     while (run.next(b)) {
@@ -379,45 +437,28 @@ int execute(const RunOptions& o, Context& ctx) {
                                      "--strict to get them flagged in the flags column");
             if (o.per_term) {
                 const std::size_t j = r.index - b.raw.first;
-                for (std::size_t t = 0; t < b.raw.per_term.size(); ++t) {
-                    rw.begin_row();
-                    rw.number(r.md / lu);
-                    if (spec.given) {
-                        const std::size_t leg = run.term_leg(t);
-                        rw.text(leg == WellRun::kWholeWell ? std::string("well") : std::to_string(leg + 1));
-                    }
-                    rw.text(run.terms()[t]->code);
-                    for (int comp = 0; comp < 6; ++comp) rw.number(b.raw.per_term[t][comp][j]);
-                    rw.end_row();
-                }
-                if (tools.tie_on.has_cov) {
-                    const Cov6& c = tools.tie_on.cov;
-                    rw.begin_row();
-                    rw.number(r.md / lu);
-                    if (spec.given) rw.text("");
-                    rw.text("TIE-ON");
-                    for (double v : {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev}) rw.number(v);
-                    rw.end_row();
-                }
-                rw.begin_row();
-                rw.number(r.md / lu);
-                if (spec.given) rw.text("");
-                rw.text("TOTAL");
-                for (double v : {r.cov.nn, r.cov.ee, r.cov.vv, r.cov.ne, r.cov.nv, r.cov.ev}) rw.number(v);
-                rw.end_row();
-                continue;
+                cur_terms.resize(6 * (b.raw.per_term.size() + 1));
+                for (std::size_t t = 0; t < b.raw.per_term.size(); ++t)
+                    for (int comp = 0; comp < 6; ++comp) cur_terms[6 * t + comp] = b.raw.per_term[t][comp][j];
+                const double tot[6] = {r.cov.nn, r.cov.ee, r.cov.vv, r.cov.ne, r.cov.nv, r.cov.ev};
+                for (int comp = 0; comp < 6; ++comp) cur_terms[6 * b.raw.per_term.size() + comp] = tot[comp];
             }
-            rw.begin_row();
-            io::write_station_cells(rw, r, lu, true);
-            if (spec.given) rw.text(std::to_string(r.leg + 1));
-            rw.text(ValidityCheck::names(vf));
+            alerts.clear();
+            std::string status;
             if (live.active()) {
-                alerts.clear();
-                const std::string status = live.status(r, survey.source, alerts);
+                status = live.status(r, survey.source, alerts);
                 exceeded = exceeded || !status.empty();
-                rw.text(status);
             }
-            rw.end_row();
+            if (selection.all()) {
+                write(r, vf, status, cur_terms);
+            } else {
+                if (holding && selection.keep(held)) write(held, held_flags, held_status, held_terms);
+                held = r;
+                held_flags = vf;
+                held_status = status;
+                held_terms.swap(cur_terms);
+                holding = true;
+            }
             if (alerts.empty()) continue;
             if (follow) rw.flush_rows(); // the row before its alert
             for (const auto& a : alerts) {
@@ -429,6 +470,8 @@ int execute(const RunOptions& o, Context& ctx) {
             }
         }
     }
+    if (holding && selection.keep_last(held)) write(held, held_flags, held_status, held_terms);
+    selection.finish();
     } catch (...) {
         // Followed: the rows computed before the error are written out, not dropped with it.
         if (follow) {
@@ -438,6 +481,10 @@ int execute(const RunOptions& o, Context& ctx) {
         throw;
     }
     bar.finish();
+    // Warnings the reader can give only once it has seen the stations (depths that look like feet).
+    if (reader)
+        for (std::size_t i = header_warnings; i < reader->warnings().size(); ++i)
+            ctx.warn(reader->warnings()[i]);
     rw.finish();
     file.commit();
     if (input && input->timed_out())
@@ -467,7 +514,17 @@ void add_run_command(CLI::App& app, Context& ctx) {
                   "of flagging it in the flags column");
     cmd->add_flag("--per-term", o->per_term, "Long format: one row per station and term plus TOTAL (cov_* only)");
     cmd->add_option("--method", o->method, "Position method: min-curvature or balanced-tangential")->check(CLI::IsMember({"min-curvature", "balanced-tangential"}))->capture_default_str();
-    cmd->add_option("--output-unit", o->output_unit, "Unit of md, positions, sigmas and semi-axes: m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
+    cmd->add_option("--output-unit", o->output_unit, "Unit of md, positions, sigmas and semi-axes (covariances in its square): m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
+    cmd->add_option("--columns", o->columns,
+                    "Columns to write, in this order, comma-separated (e.g. md,north,east,sigma_n; "
+                    "short names n, e, v, sn, se, sv, major, minor, major_azi and the groups "
+                    "position, cov, sigma, ellipse)");
+    cmd->add_option("--precision", o->precision, "Significant digits of the numbers (1 to 17)")
+        ->capture_default_str();
+    cmd->add_option("--stations", o->stations,
+                    "Stations to write: all, td, every:N (every Nth), every:30m (every 30 m of "
+                    "MD; m, cm, mm, ft, in) or md:LIST (MDs of stations, in the output unit)")
+        ->capture_default_str();
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Replace the gyro drift/random-walk terms by a random azimuth term of this 1-sigma "
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");

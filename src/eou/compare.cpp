@@ -8,12 +8,14 @@
 namespace eou {
 
 CompareRow compare_one(const ToolModel& model, const Survey& survey,
-                       const std::vector<Tolerance>& tolerances, const CompareOptions& o) {
-    return compare_one(WellTools(model), survey, tolerances, o);
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& o,
+                       const DesignReference& design) {
+    return compare_one(WellTools(model), survey, tolerances, o, design);
 }
 
 CompareRow compare_one(const WellTools& tools, const Survey& survey,
-                       const std::vector<Tolerance>& tolerances, const CompareOptions& o) {
+                       const std::vector<Tolerance>& tolerances, const CompareOptions& o,
+                       const DesignReference& design) {
     CompareRow row;
     row.survey = survey.source;
     RunSettings rs;
@@ -23,7 +25,7 @@ CompareRow compare_one(const WellTools& tools, const Survey& survey,
     rs.propagation.per_term = o.budget;
     rs.propagation.time = o.time;
     WellRun run(tools, survey, rs);
-    ToleranceCheck check(tolerances, {o.policy, o.metric});
+    ToleranceCheck check(tolerances, {o.policy, o.metric}, design);
     const std::size_t n = survey.size();
     WellRun::Block b;
     while (run.next(b)) {
@@ -81,7 +83,8 @@ std::vector<CompareRow> compare_all(const std::vector<WellTools>& models,
     // deterministic whatever the thread count.
     for_each(total, [&](std::size_t i) {
         const std::size_t m = i / surveys.size(), s = i % surveys.size();
-        rows[i] = compare_one(models[m], surveys[s], tolerances, o);
+        rows[i] = compare_one(models[m], surveys[s], tolerances, o,
+                              o.designs.empty() ? vertical_design() : o.designs.at(s));
         rows[i].model = labels[m];
         rows[i].model_index = m;
         rows[i].survey_index = s;

@@ -11,6 +11,7 @@
 #include "eou/well.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -21,8 +22,26 @@ namespace {
 
 const char *const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-const char *color(std::size_t i) {
-    return kColors[i % (sizeof kColors / sizeof kColors[0])];
+// The first eight fixed; then distinct hues by the golden angle (20+ holes stay apart).
+std::string color(std::size_t i) {
+    const std::size_t n = sizeof kColors / sizeof kColors[0];
+    if (i < n)
+        return kColors[i];
+    const double h = std::fmod(static_cast<double>(i - n) * 137.508, 360.0);
+    const double l = (i % 2) ? 0.38 : 0.50, sat = 0.65;
+    const double c = (1 - std::fabs(2 * l - 1)) * sat, x = c * (1 - std::fabs(std::fmod(h / 60, 2) - 1));
+    const double m = l - c / 2;
+    double r = 0, g = 0, b = 0;
+    if (h < 60) r = c, g = x;
+    else if (h < 120) r = x, g = c;
+    else if (h < 180) g = c, b = x;
+    else if (h < 240) g = x, b = c;
+    else if (h < 300) r = x, b = c;
+    else r = c, b = x;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>((r + m) * 255 + 0.5),
+                  static_cast<int>((g + m) * 255 + 0.5), static_cast<int>((b + m) * 255 + 0.5));
+    return buf;
 }
 
 std::string num(double v, int digits = 6) {
@@ -115,6 +134,73 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                {"sigma", in.sigma_text},
                {"frame", "NEV, true north, vertical down; positions by minimum curvature; m, deg"}},
               "", "text");
+    // Site summary: one row per hole, the first model, the report's tolerance rule.
+    if (in.site) {
+        std::vector<std::vector<std::string>> rows;
+        std::size_t failed = 0;
+        for (std::size_t s = 0; s < in.surveys.size(); ++s) {
+            const Run &r = runs[s][0];
+            const StationRow &top = r.rows.front(), &toe = r.rows.back();
+            const double depth = toe.md - top.md;
+            const double offset = std::hypot(toe.north, toe.east);
+            ToleranceCheck check(in.tolerances, in.tolerance_rule,
+                                 in.designs.empty() ? vertical_design() : in.designs.at(s));
+            for (const StationRow &row : r.rows)
+                check.add(row);
+            std::string hole = in.surveys[s].file;
+            for (const auto &[key, v] : in.surveys[s].survey.metadata)
+                if (key == "hole")
+                    hole = v;
+            const bool pass = check.pass();
+            failed += in.tolerances.empty() || pass ? 0 : 1;
+            rows.push_back({hole, fixed(depth, 2), fixed(offset, 3),
+                            offset > 0 ? "1:" + fixed(depth / offset, 0) : "—",
+                            fixed(toe.k_sigma.horizontal.major, 3),
+                            in.tolerances.empty() ? "—" : num(check.worst(), 3),
+                            in.tolerances.empty() ? "—" : pass ? "PASS" : "FAIL"});
+        }
+        std::string tols;
+        for (const auto &t : in.tolerances)
+            tols += (tols.empty() ? "" : ", ") + t.text;
+        doc.heading(2, "Site summary", "site");
+        doc.table({"hole", "depth (m)", "toe offset (m)", "verticality", ks + " semi-major at toe (m)",
+                   "worst utilisation", "verdict (" + std::string(policy_name(in.tolerance_rule.policy)) + ")"},
+                  rows,
+                  std::to_string(in.surveys.size()) + " holes, " + std::to_string(failed) +
+                      " failing; model " + in.models[0].model.info.short_name + "; tolerances " +
+                      (tols.empty() ? std::string("none") : tols) + "; policy: " +
+                      policy_description(in.tolerance_rule) +
+                      "; offsets from each hole's top station",
+                  "text");
+        // Where every toe ended up relative to its head: one marker per hole.
+        svg::Plot p;
+        p.title = "Toe offsets from the head, every hole";
+        p.x.label = "east (m)";
+        p.y.label = "north (m)";
+        p.equal_aspect = true;
+        p.height = 560;
+        for (std::size_t s = 0; s < in.surveys.size(); ++s) {
+            svg::Series se;
+            se.label = rows[s][0];
+            se.color = color(s);
+            se.line = false;
+            se.markers = true;
+            se.x = {runs[s][0].rows.back().east};
+            se.y = {runs[s][0].rows.back().north};
+            p.series.push_back(std::move(se));
+        }
+        svg::Series head;
+        head.color = "#000000";
+        head.line = false;
+        head.markers = true;
+        head.x = {0.0};
+        head.y = {0.0};
+        head.label = "head (0, 0)";
+        p.series.push_back(std::move(head));
+        doc.plot(std::move(p), "Toe of every hole (north, east) from its own head, equal scales");
+    }
+
+    // Inputs (after the site summary, which stays on the first page).
     {
         std::vector<std::vector<std::string>> rows;
         for (const auto &m : in.models)
@@ -161,8 +247,15 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         const Run &r0 = runs[s][0];
         const std::size_t n = sv.size();
         const std::string sname = in.surveys[s].file;
-        doc.heading(2, "Survey " + std::to_string(s + 1) + ": " + sname,
-                    "survey" + std::to_string(s + 1));
+        std::string hole_name;
+        for (const auto &[key, v] : sv.metadata)
+            if (key == "hole")
+                hole_name = v;
+        doc.heading(2,
+                    in.site && !hole_name.empty() ? "Hole " + hole_name + " (" + sname + ")"
+                                                  : "Survey " + std::to_string(s + 1) + ": " + sname,
+                    // site reports: one printed page per hole (report_doc.hpp CSS)
+                    (in.site ? "hole" : "survey") + std::to_string(s + 1));
         double max_inc = 0;
         for (double x : sv.inc)
             max_inc = std::max(max_inc, x);
@@ -185,7 +278,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         std::vector<ToleranceCheck> checks; // per model
         for (const auto &r : runs[s]) {
             sig.push_back(sigmas(r));
-            checks.emplace_back(in.tolerances, in.tolerance_rule);
+            checks.emplace_back(in.tolerances, in.tolerance_rule,
+                                in.designs.empty() ? vertical_design() : in.designs.at(s));
             for (const StationRow &row : r.rows)
                 checks.back().add(row);
         }
@@ -200,6 +294,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                         {"TVD", ToleranceAxis::Tvd},
                         {"horizontal semi-major", ToleranceAxis::Horizontal}};
         for (const Q &q : qs) {
+            if (in.site)
+                break; // compact hole page
             svg::Plot p;
             p.title = ks + " " + q.name + " vs MD — " + sname;
             p.x.label = "MD (m)";
@@ -287,7 +383,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         }
 
         // Vertical section along the azimuth of TD (north when TD is on the vertical).
-        {
+        if (!in.site) {
             const double tn = r0.rows.back().north, te = r0.rows.back().east;
             const double vs_az = (std::hypot(tn, te) > 1e-9) ? std::atan2(te, tn) : 0.0;
             const double un = std::cos(vs_az), ue = std::sin(vs_az);
@@ -346,12 +442,15 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                        "verdict (" + policy + ")"},
                       trows,
                       ks + " values against the limits; policy: " +
-                          policy_description(in.tolerance_rule));
+                          policy_description(in.tolerance_rule,
+                                             in.designs.empty() ? vertical_design()
+                                                                : in.designs.at(s)));
         }
 
         // Error budget at TD.
-        doc.heading(3, "Error budget at TD (MD " + fixed(sv.md.back(), 2) + " m)");
-        for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
+        if (!in.site)
+            doc.heading(3, "Error budget at TD (MD " + fixed(sv.md.back(), 2) + " m)");
+        for (std::size_t mi = 0; mi < in.models.size() && !in.site; ++mi) {
             const Run &r = runs[s][mi];
             const StationRow &td = r.rows.back();
             const Cov6 tot = td.cov;
@@ -390,7 +489,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         }
 
         // Per-station table (first model).
-        {
+        if (!in.site) {
             doc.heading(3, "Station table, " + in.models[0].model.info.short_name + ", " + ks);
             std::vector<std::vector<std::string>> srows;
             for (const StationRow &row : r0.rows) {

@@ -44,7 +44,7 @@ cases:
     args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-"]
     stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
     exit: 2
-    stderr_contains: ["eou: error:", "models/iscwsa-mwd-rev5.yaml:", "needs the total magnetic field", "--btotal"]
+    stderr_contains: ["eou: error:", "models/iscwsa-mwd-rev5.yaml:", "3 well parameters are missing", "the total magnetic field (needed by term ABXY-TI1S): give --btotal NT, '# btotal_nT: ...' in the survey, or 'btotal_nT' under parameters in the model", "the magnetic dip (needed by term ABXY-TI1S): give --dip DEG, '# dip_deg: ...'", "the declination (needed by term ABXY-TI1S): give --declination DEG, '# declination_deg: ...'", "--magnetic-model wmm2025"]
   - name: run-follow-options-need-their-switch
     args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --idle-timeout, "5"]
     exit: 2
@@ -365,13 +365,13 @@ cases:
     exit: 2
     stderr_contains: ["model 'models/nope.yaml' of this leg: cannot open model file"]
   - name: compare-program-against-one-model
-    args: [compare, --program, tests/data/program/a12.program.yaml, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --tolerance, "h=1%", --budget]
+    args: [compare, --program, tests/data/program/a12.program.yaml, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --tolerance, "h=1%", --budget, --policy, capability]
     exit: 1
-    stdout_contains: ["\ntests/data/program/a12.program.yaml,surveys/iscwsa-1.csv,8000,", ",FAIL,AMIL@leg3,", "\nmodels/iscwsa-mwd-rev5.yaml,surveys/iscwsa-1.csv,8000,"]
+    stdout_contains: ["# program Well A-12 plan: 3 legs (GYRO-NS to 900 m, ISCWSA MWD Rev5.11 to 2800 m, ISCWSA MWD Rev5.11 to end), from tests/data/program/a12.program.yaml", "\nWell A-12 plan,surveys/iscwsa-1.csv,8000,", ",FAIL,capability,AMIL@leg3,", "\nISCWSA MWD Rev5.11,surveys/iscwsa-1.csv,8000,"]
   - name: compare-program-uses-its-survey
-    args: [compare, --program, tests/data/program/a12.program.yaml, --tolerance, "h=200m"]
+    args: [compare, --program, tests/data/program/a12.program.yaml, --tolerance, "h=200m", --policy, capability]
     exit: 0
-    stdout_contains: ["\ntests/data/program/a12.program.yaml,surveys/iscwsa-1.csv,8000,", ",PASS\n"]
+    stdout_contains: ["\nWell A-12 plan,surveys/iscwsa-1.csv,8000,", ",PASS,capability\n"]
   - name: run-sidetrack-program
     args: [run, --program, tests/data/program/a12-st1.program.yaml]
     exit: 0
@@ -381,3 +381,214 @@ cases:
     exit: 2
     stdout_empty: true
     stderr_contains: ["tests/data/program/loop-b.program.yaml:3:9: parent 'tests/data/program/loop-a.program.yaml' is already in this chain of sidetracks"]
+  # --- tolerance policy (docs/cli.md "Tolerances"): a measured hole is judged as built ---
+  - name: compare-as-built-default-fails-leaning-column
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75"]
+    exit: 1
+    stdout_contains: ["# tolerance policy: as-built (measured deviation from a vertical design plus K sigma)", ",verdict,policy\n", ",h=1:75,1,FAIL,as-built\n"]
+  - name: compare-capability-passes-leaning-column
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --policy, capability]
+    exit: 0
+    stdout_contains: ["# tolerance policy: capability (K sigma of the instrument only", ",PASS,capability\n"]
+  - name: compare-design-trajectory-is-named
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --design, tests/data/tolerance/column-1in56.csv]
+    exit: 0
+    stdout_contains: ["as-built (measured deviation from the design (design trajectory tests/data/tolerance/column-1in56.csv)", ",PASS,as-built\n"]
+  - name: compare-design-count-mismatch
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/vertical-20m.csv, -s, tests/data/tolerance/vertical-20m.csv, -t, "h=1:75", --design, tests/data/tolerance/vertical-20m.csv, --design, tests/data/tolerance/vertical-20m.csv]
+    exit: 2
+    stderr_contains: ["--design is given 2 times for 3 surveys; give it once (for every survey) or once per --survey"]
+  - name: overlap-judges-columns-as-built
+    args: [overlap, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/column-1in56.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=1:75"]
+    exit: 1
+    stdout_contains: ["# column 1 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# pair 1-2: PASS"]
+  # --- inclinometer logs (docs/inclinometer.md): N readings are N intervals ---
+  - name: batch-a0a180-and-displacement-agree
+    args: [batch, tests/data/inclinometer-forms, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    stdout_contains: ["eou batch: 2 holes from 2 files"]
+    file_contains:
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nHA,tests/data/inclinometer-forms/hole-a0a180.csv,a0a180,,5,11,0.0675,-0.022,0.0709947,0.000760769,70.4278,",
+                   "\nHD,tests/data/inclinometer-forms/hole-displacement.csv,displacement,,5,11,0.0675,-0.022,0.0709947,0.000760769,70.4278,"]
+      - file: "{tmp}/out/HA.csv"
+        contains: ["\n0.5,", "\n5.5,"]
+  - name: batch-a0a180-bottom-wheel
+    args: [batch, tests/data/inclinometer-forms/hole-a0a180.csv, --reading-depth, bottom-wheel, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/out/HA.csv"
+        contains: ["\n0,", "\n5,"]
+  # --- well parameters (docs/cli.md): every missing one in one message ---
+  - name: missing-one-parameter-keeps-the-term-form
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --btotal, "50000", --dip, "70"]
+    stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["term ABXY-TI1S needs the declination, which is not given; expected --declination DEG on the command line, '# declination_deg: ...' in the survey, or 'declination_deg' under parameters in the model"]
+  - name: missing-parameters-gyro-latitude-and-time
+    args: [run, --model, models/owsg-gyro-ns-ct.yaml, --survey, "-"]
+    stdin: "md,inc,azi\n0,0,0\n30,30,45\n"
+    exit: 2
+    stderr_contains: ["well parameters are missing", "the latitude (needed by term", "give --latitude DEG"]
+  # --- batch and eou's own output (docs/cli.md "Survey CSV") ---
+  - name: batch-rerun-skips-earlier-output-in-the-tree
+    args: [batch, tests/data/batch-rerun/site, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    stdout_contains: ["eou batch: 1 holes from 1 files; 0 unreadable"]
+    stderr_contains: ["2 files in the input folders written by eou (an earlier batch's per-hole tables or summary, or eou run output) skipped: tests/data/batch-rerun/site/out/P7.csv, tests/data/batch-rerun/site/out/summary.csv"]
+    file_contains:
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nP7,tests/data/batch-rerun/site/a0a180_hand.csv,a0a180,2026-03-02,3.5,8,0.0141992,-0.00999908,0.0173666,0.000154307,201.536,"]
+  - name: batch-reads-its-per-hole-table-as-a-survey
+    args: [batch, tests/data/batch-rerun/site/out/P7.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/out/P7.csv"
+        contains: ["a station table of 'eou batch', read as a survey: md, inc, azi and tvd are used"]
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nP7,tests/data/batch-rerun/site/out/P7.csv,survey,2026-03-02,3.5,8,0.0141992,-0.00999908,0.0173666,0.000154307,201.536,"]
+  - name: batch-reads-run-output-as-a-survey
+    args: [batch, tests/data/batch-rerun/run-c7.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml, -t, "h=1:75"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/out/C7.csv"
+        contains: ["a station table of 'eou run', read as a survey"]
+      - file: "{tmp}/out/summary.csv"
+        contains: ["\nC7,tests/data/batch-rerun/run-c7.csv,survey,,20,41,0.249342,0.249342,0.352622,0.00320165,56.7179,1.33434,h=1:75 at MD 20,FAIL,as-built,"]
+  - name: batch-refuses-its-summary-by-name
+    args: [batch, tests/data/batch-rerun/site/out/summary.csv, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 2
+    stderr_contains: ["tests/data/batch-rerun/site/out/summary.csv:1:1: this is the table of 'eou batch summary' (one row per hole), not an inclinometer log"]
+  - name: batch-only-earlier-output-is-an-error
+    args: [batch, tests/data/batch-rerun/site/out, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
+    exit: 2
+    stderr_contains: ["no log files found (*.csv, *.txt, *.log, *.dat); 2 files in the input folders written by eou", "name a per-hole table as a file to read it as a survey"]
+  - name: run-refuses-a-compare-table-as-survey
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, "-"]
+    stdin: "# eou 0.1.0 compare\nmodel,survey,td\nm,s,20\n"
+    exit: 2
+    stderr_contains: ["<stdin>:1:1: this is the table of 'eou compare', not a survey"]
+  - name: run-refuses-depths-in-cm
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/batch-rerun/run-c7-cm.csv]
+    exit: 2
+    stderr_contains: ["the table's depths are in cm (its '# units:' line); a survey is read in m, ft or usft"]
+  # --- run output for reports (docs/cli.md "eou run"): --columns, --precision, --stations ---
+  - name: run-columns-precision-stations
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,n,e,sigma,major", --precision, "4", --stations, "every:5m"]
+    exit: 0
+    golden_stdout: tests/cli/golden/run-columns-precision-stations.csv
+  - name: run-columns-group-every-nth-markdown
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "every:10", --columns, "MD,position", --output-unit, cm, --format, md]
+    exit: 0
+    stdout_contains: ["- stations: stations 0, 10, 20, ... (every 10), and the last", "| md | north | east | tvd |\n|---|---|---|---|\n| 0 | 0 | 0 | 0 |\n| 500 | 5.996831963 | 5.996831963 | 499.925613 |", "| 2000 | 24.93416958 | 24.93416958 | 1999.686512 |\n"]
+  - name: run-stations-md-list-json-cov-in-output-unit
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "md:0,1000,2000", --columns, "md,cov_nn", --output-unit, cm, --format, json]
+    exit: 0
+    stdout_contains: ["cov_* in cm2 (1 sigma)", "\"columns\": [\n    \"md\",\n    \"cov_nn\"\n  ]", "\"md\": 2000.0,\n      \"cov_nn\": 0.01281316606\n"]
+  - name: run-stations-td-cov-m2-by-default
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,cov_nn", --stations, td]
+    exit: 0
+    stdout_contains: ["cov_* in m2 (1 sigma)", "\nmd,cov_nn\n20,1.281316606e-06\n"]
+  - name: run-per-term-td-cov-in-mm2
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --per-term, --stations, td, --output-unit, mm]
+    exit: 0
+    stdout_contains: ["# units: md in mm; cov_* in mm2 (1 sigma)", "\n20000,TOTAL,1.281316606,"]
+  - name: run-stations-md-without-station
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "md:10,10.25"]
+    exit: 2
+    stderr_contains: ["--stations md:10,10.25: no station at MD 10.25 (in the output unit); expected MDs of survey stations"]
+  - name: run-columns-unknown
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --columns, "md,depth"]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["--columns: unknown column 'depth'; expected some of md, inc, azi", "or the short names n, e, v, sn, se, sv, major"]
+  - name: run-stations-bad-form
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, --stations, "every:30furlong"]
+    exit: 2
+    stderr_contains: ["--stations every:30furlong: unknown unit 'furlong'"]
+  - name: compare-rows-name-models-by-short-name
+    args: [compare, -m, models/stim300.yaml, -m, models/mpu6500.yaml, -s, surveys/thesis-wellbore-1.csv, -t, h=5cm, --policy, capability]
+    exit: 1
+    stdout_contains: ["# model STIM300 (Sensonor): id STIM300, from models/stim300.yaml", "\nSTIM300 (Sensonor),surveys/thesis-wellbore-1.csv,", "\nMPU6500 (InvenSense),surveys/thesis-wellbore-1.csv,"]
+  # --- exit codes per command (README "Errors and exit codes") ---
+  - name: report-exit-1-when-a-tolerance-fails
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --date, D, -o, "{tmp}/r.md"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["verdict (as-built)", "| FAIL |"]
+  - name: report-exit-0-when-met
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -t, "h=1:75", --policy, capability, --date, D, -o, "{tmp}/r.md"]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["verdict (capability)", "| PASS |"]
+  # --- allan (docs/cli.md): why a minimum was not used, RRW or its absence, one unit per plot ---
+  - name: allan-says-why-a-minimum-was-not-used
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv]
+    exit: 0
+    stdout_contains: ["# gx: rate_random_walk = ", "# gy: bias instability: not used: the curve's minimum 0.0036538 deg/s at tau = 51.2 s (9 independent clusters) is confirmed only by longer taus with fewer than --min-terms 10 independent clusters", "# gy: rate random walk: not found", "# ax: bias instability: no interior minimum", "# ax: acceleration random walk: not found"]
+  - name: allan-lower-min-terms-uses-the-minimum
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv, -c, gy, --min-terms, "3"]
+    exit: 0
+    stdout_contains: ["# gy: bias_instability = ", "at tau = 51.2 s", "# gy: rate random walk: not found (no slope +1/2 region after the minimum at tau = 51.2 s"]
+  - name: allan-one-unit-per-plot
+    args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv, --plot, "{tmp}/p.svg"]
+    exit: 0
+    stdout_contains: ["# plot: {tmp}/p.svg (deviation in deg/s; gx_dps, gy_dps)", "-m_s2.svg (deviation in m/s2; ax_mps2)"]
+    file_contains:
+      - file: "{tmp}/p.svg"
+        contains: ["deviation (deg/s)"]
+      - file: "{tmp}/p-m_s2.svg"
+        contains: ["deviation (m/s2)"]
+  # --- vendor survey listings (docs/cli.md "Survey CSV") ---
+  - name: survey-vendor-space-aligned-with-preamble
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/space-aligned-m.txt, --columns, "md,north,east,sigma_n"]
+    exit: 0
+    stdout_contains: ["# survey: tests/data/vendor-listings/space-aligned-m.txt (4 stations, depths read in m)", "# well: A-12", "\n60,1.110466999,1.110466999,0.006824296394\n90,2.497837264,2.497837264,0.01022552648\n"]
+    stderr_contains: ["space-aligned-m.txt:6: columns computed by the survey program are not used (eou computes positions from md, inc, azi): '+N/-S (m)', '+E/-W (m)', 'DLS (\u00b0/30m)'"]
+  - name: survey-vendor-same-numbers-as-csv
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/space-aligned-m-as-csv.csv, --columns, "md,north,east,sigma_n"]
+    exit: 0
+    stdout_contains: ["\n60,1.110466999,1.110466999,0.006824296394\n90,2.497837264,2.497837264,0.01022552648\n"]
+  - name: survey-vendor-tab-brackets-feet
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/tab-ft.txt, --columns, "md,north"]
+    exit: 0
+    stdout_contains: ["(3 stations, depths read in ft)", "# well: B-2", "\nmd,north\n0,0\n28.6512,0.2462241363\n"]
+  - name: survey-vendor-feet-warning
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-unit-looks-like-feet.txt, --columns, md]
+    exit: 0
+    stdout_contains: ["depths read in m)", "\n376\n"]
+    stderr_contains: ["no-unit-looks-like-feet.txt: no depth unit is given (no --depth-unit, depth_unit metadata or unit in the MD column) and the course lengths (median 94) look like feet", "give --depth-unit ft if they are feet"]
+  - name: survey-vendor-feet-given-no-warning
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-unit-looks-like-feet.txt, --columns, md, --depth-unit, ft]
+    exit: 0
+    stdout_contains: ["depths read in ft)", "\n114.6048\n"]
+  - name: survey-vendor-error-shows-the-header
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/no-azimuth-column.txt]
+    exit: 2
+    stderr_contains: ["no-azimuth-column.txt:2:1: header has no azimuth column; expected one of azi, azim, az, azi_deg, Azi, 'Azi (deg)' (the header read at line 2: 'Measured Depth', 'Inclination', 'Bearing (deg)', columns separated by blanks)"]
+  # --- site reports from inclinometer logs (eou report --logs) ---
+  - name: report-site-from-inclinometer-folder
+    args: [report, -m, models/rst-inclinometer-probe.yaml, --logs, tests/data/inclinometer-forms, -t, "h=1:75", --date, D, -o, "{tmp}/site.md"]
+    exit: 0
+    file_contains:
+      - file: "{tmp}/site.md"
+        contains: ["## Site summary", "*2 holes, 0 failing; model RST digital inclinometer probe", "| HA | 5.00 | 0.071 | 1:70 | 0.001 | 0.978 | PASS |", "| HD | 5.00 | 0.071 | 1:70 | 0.001 | 0.978 | PASS |", "## Hole HA (tests/data/inclinometer-forms/hole-a0a180.csv)"]
+  - name: report-logs-and-survey-refused
+    args: [report, -m, models/rst-inclinometer-probe.yaml, --logs, tests/data/inclinometer-forms, -s, tests/data/tolerance/vertical-20m.csv, -o, "{tmp}/r.md"]
+    exit: 2
+    stderr_contains: ["give --survey or --logs, not both"]
+  - name: report-judges-a-hole-table-as-built
+    args: [report, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/batch-rerun/run-c7.csv, -t, "h=1:75", --date, D, -o, "{tmp}/r.md"]
+    exit: 1
+    stderr_contains: ["a station table of 'eou run', read as a survey"]
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["| RST digital inclinometer probe (RST Instruments) | h=1:75 | 1.334 | 1.00 | FAIL |"]
+  - name: run-stations-every-length-irregular
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, "-", --stations, "every:10m", --columns, md]
+    stdin: "md,inc,azi\n0,0,0\n7,0,0\n12,0,0\n29,0,0\n31,0,0\n45,0,0\n"
+    exit: 0
+    stdout_contains: ["\nmd\n0\n12\n29\n31\n45\n"]
