@@ -160,6 +160,7 @@ set(EOU_CLI_SOURCES
   src/cli/cmd_survey.cpp
   src/cli/magnetic_options.cpp
   src/cli/memory_limit.cpp
+  src/cli/option_range.cpp
   src/cli/overlap_io.cpp
   src/cli/parallel.cpp
   src/cli/process.cpp
@@ -232,6 +233,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/kalman_test.cpp
     tests/unit/known_answer_test.cpp
     tests/unit/memory_limit_test.cpp
+    tests/unit/option_range_test.cpp
     tests/unit/model_check_test.cpp
     tests/unit/model_roundtrip_test.cpp
     tests/unit/output_targets_test.cpp

@@ -1,5 +1,6 @@
 // eou allan -- Allan deviation of a raw sensor log, noise fits, datasheet YAML.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 
 #include "eou/allan.hpp"
 #include "eou/error.hpp"
@@ -25,6 +26,10 @@ namespace eou::cli {
 namespace {
 
 constexpr std::int64_t kMaxJobs = 256;
+// Sample rates from one sample per ~12 days to 1 GHz: tau0 = 1/rate and the phase sums stay
+// far from the double range for any log that fits in memory (1e-300 Hz gave NaN deviations).
+constexpr RealRange kRateRange{1e-6, 1e9, "Hz"};
+constexpr RealRange kScaleRange{-1e12, 1e12};
 
 struct AllanOptions {
     std::string input, output = "-", format = "csv", type = "oadev", taus = "octave";
@@ -238,8 +243,8 @@ int execute(const AllanOptions &o, Context &ctx) {
     if (!(o.confidence > 0 && o.confidence < 1))
         throw InputError({"--confidence", 0, 0, {}},
                          "confidence = " + num(o.confidence) + "; must be in (0, 1)");
-    if (o.rate && !(*o.rate > 0))
-        throw InputError({"--rate", 0, 0, {}}, "rate = " + num(*o.rate) + " Hz; must be > 0");
+    if (o.rate) check_range("--rate", *o.rate, kRateRange);
+    if (o.scale) check_range("--scale", *o.scale, kScaleRange);
     if (o.min_terms < 0)
         throw InputError({"--min-terms", 0, 0, {}},
                          "min-terms = " + std::to_string(o.min_terms) + "; must be >= 0");
@@ -277,6 +282,10 @@ int execute(const AllanOptions &o, Context &ctx) {
         lo.rate_hz = o.rate;
         log = io::read_sensor_log(o.input, lo);
     }
+    if (!o.rate && !range_problem(log.rate_hz, kRateRange).empty())
+        throw InputError({log.path, 0, 0, log.time_column},
+                         "sample rate from column '" + log.time_column + "': " +
+                             range_problem(log.rate_hz, kRateRange));
     const double tau0 = 1.0 / log.rate_hz;
     const std::int64_t n_samples = log.rows;
 
@@ -312,8 +321,12 @@ int execute(const AllanOptions &o, Context &ctx) {
         const std::vector<double> &phase = c.values;
         AxisResult &a = axes[k];
         a.column = &c;
-        a.rows = allan::analyse(phase, tau0, *e, factors[k], o.alpha, o.confidence,
-                                by_column ? sequential : threads, by_column ? 1 : jobs);
+        try {
+            a.rows = allan::analyse(phase, tau0, *e, factors[k], o.alpha, o.confidence,
+                                    by_column ? sequential : threads, by_column ? 1 : jobs);
+        } catch (const NumericError &x) {
+            throw NumericError(log.path + ": column '" + c.name + "': " + x.what());
+        }
         std::vector<allan::Point> pts;
         for (const auto &r : a.rows)
             pts.push_back(r.point);

@@ -1,6 +1,7 @@
 // eou batch -- inclinometer logs -> per-hole tables + summary (driver: cli/batch_driver.hpp;
 // library: eou/batch.hpp).
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
 
@@ -52,6 +53,7 @@ std::string default_model() {
 
 int execute(const BatchCliOptions& o, Context& ctx) {
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     if (!(o.checksum_limit > 0)) throw Error("--checksum-limit must be > 0 (a multiple of sigma)");
     BatchDriverOptions driver;
     BatchOptions& bo = driver.batch;

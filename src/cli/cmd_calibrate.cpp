@@ -1,5 +1,6 @@
 // eou calibrate -- six-position / turn-table calibration (thesis Appendix III).
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 
 #include "eou/calibrate.hpp"
 #include "eou/error.hpp"
@@ -7,6 +8,7 @@
 #include "eou/io/sensor_log.hpp"
 #include "eou/io/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <memory>
@@ -61,6 +63,53 @@ std::vector<calibrate::Observation> observations(const io::CalibrationLog &log, 
     return out;
 }
 
+// Turn-table rates up to 1e5 deg/s, gravity references up to 100 g and readings up to 1e9 of
+// their unit: the sums and the 3x3 solve of a six-position calibration stay finite (readings of
+// 1e308 gave an infinite scale-factor matrix).
+constexpr RealRange kRateRange{0, 1e5, "deg/s", true};
+constexpr RealRange kGravityRange{0, 100, "g", true};
+constexpr double kMaxReading = 1e9;
+
+void check_readings(const io::CalibrationLog &log) {
+    std::vector<InputError> errors;
+    for (const auto &s : log.samples)
+        for (int k = 0; k < 3 && errors.size() < 20; ++k)
+            if (!(std::abs(s.out[k]) <= kMaxReading))
+                errors.emplace_back(
+                    SourceLocation{log.path, s.line, 0, kAxes[k]},
+                    std::string(kAxes[k]) + " = " + num(s.out[k], 10) + " " +
+                        (s.gyro ? "deg/s" : "g") + " is outside the accepted range [-" +
+                        num(kMaxReading) + ", " + num(kMaxReading) + "]");
+    if (errors.size() == 1) throw errors.front();
+    if (!errors.empty()) throw InputErrors(std::move(errors));
+}
+
+// A dead or disconnected sensor axis reads the same (usually 0) in every position: its
+// calibration would be M = 0 with a "perfect" residual. Legal, nearly certainly wrong: warn.
+void warn_dead_outputs(const io::CalibrationLog &log, const Context &ctx) {
+    for (bool gyro : {true, false}) {
+        double lo[3], hi[3];
+        std::size_t n = 0;
+        int first_line = 0;
+        for (const auto &s : log.samples) {
+            if (s.gyro != gyro) continue;
+            if (n++ == 0) first_line = s.line;
+            for (int k = 0; k < 3; ++k) {
+                lo[k] = n == 1 ? s.out[k] : std::min(lo[k], s.out[k]);
+                hi[k] = n == 1 ? s.out[k] : std::max(hi[k], s.out[k]);
+            }
+        }
+        if (n < 2) continue;
+        for (int k = 0; k < 3; ++k)
+            if (lo[k] == hi[k])
+                ctx.warn(log.path + ":" + std::to_string(first_line) + ": " +
+                         (gyro ? "gyro" : "accel") + " output " + kAxes[k] + " reads " +
+                         num(lo[k]) + " in all " + std::to_string(n) +
+                         " rows: a dead or disconnected sensor axis? Its scale factor and "
+                         "residual below are meaningless");
+    }
+}
+
 std::string utc_date() {
     const std::time_t t = std::time(nullptr);
     std::tm tm{};
@@ -81,6 +130,16 @@ int execute(const CalibrateOptions &o, Context &ctx) {
     if (!(gravity > 0))
         throw InputError({"--gravity-g", 0, 0, {}},
                          "gravity = " + num(gravity) + " g; must be > 0");
+    if (o.rate_dps) check_range("--rate-dps", *o.rate_dps, kRateRange);
+    else if (rate && !range_problem(*rate, kRateRange).empty())
+        throw InputError({log.path, 0, 0, "rate_dps"},
+                         "rate_dps: " + range_problem(*rate, kRateRange));
+    if (o.gravity_g) check_range("--gravity-g", gravity, kGravityRange);
+    else if (!range_problem(gravity, kGravityRange).empty())
+        throw InputError({log.path, 0, 0, "gravity_g"},
+                         "gravity_g: " + range_problem(gravity, kGravityRange));
+    check_readings(log);
+    warn_dead_outputs(log, ctx);
 
     io::Table t;
     t.title = "eou calibrate";

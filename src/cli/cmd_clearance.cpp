@@ -1,6 +1,7 @@
 // eou clearance -- the ISCWSA separation rule between a reference well and its offsets
 // (docs/clearance.md). Options -> eou::evaluate_pair per offset -> one table.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/clearance.hpp"
@@ -50,6 +51,11 @@ struct Threshold {
 };
 
 std::string num(double v, int digits = 10) { return io::number_text(v, digits); }
+
+// Hole diameters: 0 (a line) to 10 m, so the radii subtracted from the centre distance stay
+// numbers of the same order as the wells' separations.
+constexpr RealRange kHoleDiameter{0, 10, "m"};
+constexpr double kMaxReferencePoints = 1e7;
 
 // "name: value" lines; '#' comments. Sorted by threshold; one must be named "stop".
 std::vector<Threshold> read_policy(const std::string &path) {
@@ -211,6 +217,7 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
                              "\"" + cli_diameter +
                                  "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
         diameter = *d;
+        check_range(diameter_option, diameter, kHoleDiameter);
         lw.diameter_source = diameter_option;
     } else if (const std::string *v = meta(s, "hole_diameter")) {
         const auto d = parse_diameter(*v);
@@ -219,6 +226,8 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
                              "metadata 'hole_diameter' = \"" + *v +
                                  "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
         diameter = *d;
+        if (const std::string p = range_problem(diameter, kHoleDiameter); !p.empty())
+            throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
         lw.diameter_source = "metadata";
     } else {
         throw InputError(
@@ -252,6 +261,12 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         throw InputError({"--surface-margin", 0, 0, ""}, "must be ≥ 0 (m)");
     if (!(o.step >= 0))
         throw InputError({"--step", 0, 0, ""}, "must be ≥ 0 (m)");
+    // Bounds that keep SF = (D - radii - S_m) / (k sigma_S) finite (--k 1e308 gave inf rows).
+    check_range("--k", o.k, {0, 100, "", true});
+    check_range("--sigma-pa", o.sigma_pa, {0, 1000, "m", true});
+    check_range("--surface-margin", o.surface_margin, {0, 1000, "m"});
+    check_range("--step", o.step, {0, 1e5, "m"});
+    check_range("--sf-cutoff", o.sf_cutoff, {0, 1e6});
     ClearanceOptions co;
     co.k = o.k;
     co.sigma_pa = o.sigma_pa;
@@ -318,6 +333,16 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
             throw InputError({path, 0, 0, ""}, "offset is the reference survey itself");
     }
 
+    if (o.step > 0 && ref.well->size() > 1) {
+        // Work bound: --step 1e-300 asked for 1e303 reference points.
+        const double span = ref.well->md(ref.well->size() - 1) - ref.well->md(0);
+        if (span / o.step > kMaxReferencePoints)
+            throw InputError({"--step", 0, 0, ""},
+                             num(o.step) + " m over the reference's " + num(span) +
+                                 " m of MD gives more than " + num(kMaxReferencePoints) +
+                                 " reference points; use a step of at least " +
+                                 num(span / kMaxReferencePoints) + " m");
+    }
     const std::vector<PathPoint> points = reference_points(*ref.well, o.step);
     std::vector<Cov6> ref_cov(points.size());
     std::vector<std::vector<Vec3>> ref_g(points.size());

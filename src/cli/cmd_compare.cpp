@@ -1,5 +1,6 @@
 // eou compare -- models × surveys against position tolerances. Exit 1 when a row fails.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/parallel.hpp"
 #include "cli/well_options.hpp"
 
@@ -38,6 +39,7 @@ int execute(const CompareCli& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     std::vector<Tolerance> tol;
     for (const auto& t : o.tolerances) tol.push_back(parse_tolerance(t));
     CompareOptions opt;

@@ -1,5 +1,6 @@
 // eou ekf -- Monte-Carlo simulation of the on-device indirect EKF (thesis §3.5, §4.2).
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 
 #include "eou/ekf_result.hpp"
 #include "eou/ekf_sim.hpp"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -370,6 +372,7 @@ void add_ekf_command(CLI::App &app, Context &ctx) {
         ->capture_default_str();
     cmd->add_option("--runs", opt->runs, "Monte-Carlo runs")->capture_default_str();
     cmd->add_option("--seed", opt->seed, "random seed (same seed = bit-identical results)")
+        ->check(unsigned_in(0, std::numeric_limits<std::uint64_t>::max()))
         ->capture_default_str();
     cmd->add_option("--fusion", opt->fusion,
                     "chain:N neighbour fusion: naive (independent measurement), ci (covariance "

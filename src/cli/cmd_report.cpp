@@ -1,6 +1,7 @@
 // eou report -- self-contained HTML (or Markdown + SVG) report of models along surveys, with
 // tolerances and, for several surveys with --diameter, the column-overlap section.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/overlap_io.hpp"
 #include "cli/well_options.hpp"
 
@@ -69,6 +70,7 @@ int execute(const ReportCliOptions &o, Context &ctx) {
     }
     if (!(o.sigma > 0) || !std::isfinite(o.sigma))
         throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
 
     ReportInputs in;
     in.sigma = o.sigma;

@@ -1,5 +1,6 @@
 // eou run -- docs/cli.md "eou run". Streams the station table block by block.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
 
@@ -63,6 +64,7 @@ int execute(const RunOptions& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     const PositionMethod method = o.method == "balanced-tangential" ? PositionMethod::BalancedTangential
                                                                     : PositionMethod::MinimumCurvature;
     const WellParameters cli_params = o.well.parameters();

@@ -1,6 +1,8 @@
 // Shared overlap front end (eou overlap, eou report); see overlap_io.hpp.
 #include "cli/overlap_io.hpp"
 
+#include "cli/option_range.hpp"
+
 #include "eou/error.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/survey_csv.hpp"
@@ -15,6 +17,10 @@ namespace eou::cli {
 namespace {
 
 std::string num(double v, int digits = 10) { return io::number_text(v, digits); }
+
+// Column diameters and spacings of soil-mixing walls and secant piles are metres; 100 m keeps
+// every chord and probability finite (1e300m overflowed the chord to inf).
+constexpr RealRange kColumnLength{0, 100, "m"};
 
 } // namespace
 
@@ -74,6 +80,7 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
     o.sigma = in.sigma;
     if (!(o.diameter > 0))
         throw Error("--diameter = " + in.diameter + "; must be > 0");
+    check_range("--diameter", o.diameter, kColumnLength);
     if (!(o.min_overlap >= 0) || !(o.min_overlap < o.diameter))
         throw Error("--min-overlap = " + in.min_overlap + "; must be >= 0 and < --diameter (" +
                     num(o.diameter) + " m)");
@@ -81,6 +88,7 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
         throw Error("--confidence = " + num(in.confidence) + "; must be in (0, 1)");
     if (!(o.sigma > 0) || !std::isfinite(o.sigma))
         throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
 
     std::vector<HeadPosition> heads;
     double spacing = 0;
@@ -88,6 +96,7 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
         spacing = parse_length_option("--spacing", in.spacing);
         if (!(spacing >= 0))
             throw Error("--spacing = " + in.spacing + "; must be >= 0");
+        check_range("--spacing", spacing, kColumnLength);
         for (std::size_t i = 0; i < in.surveys.size(); ++i)
             heads.push_back({0.0, spacing * static_cast<double>(i)});
     } else {

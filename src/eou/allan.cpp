@@ -3,6 +3,8 @@
 // noise identification and the slope fits share that notation and its index conventions.
 #include "eou/allan.hpp"
 
+#include "eou/error.hpp"
+#include "eou/io/table.hpp"
 #include "eou/units.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
@@ -804,6 +806,11 @@ std::vector<Row> analyse(std::span<const double> phase, double tau0, Estimator e
     std::vector<Row> rows;
     const auto n = static_cast<std::int64_t>(phase.size());
     const std::vector<Point> points = deviations(phase, tau0, e, factors);
+    for (const Point &p : points)
+        if (!std::isfinite(p.deviation))
+            throw NumericError("the deviation at tau = " + io::number_text(p.tau, 6) +
+                               " s is not finite: the samples (or their sums over tau) exceed "
+                               "the range of a double; scale the log down");
     std::vector<std::optional<int>> identified(points.size());
     if (!alpha_override && !points.empty()) {
         // Factors split into `parallelism` groups of about equal work (N/m points each, largest
@@ -891,7 +898,7 @@ std::optional<std::pair<std::size_t, std::size_t>> longest_run(const std::vector
     std::optional<std::pair<std::size_t, std::size_t>> best;
     std::size_t k = begin;
     while (k < end) {
-        if (seg[k] < lo || seg[k] > hi) {
+        if (!(seg[k] >= lo && seg[k] <= hi)) { // a NaN slope is outside too
             ++k;
             continue;
         }

@@ -351,6 +351,14 @@ void TableWriter::flush() {
 }
 
 void write_table(std::ostream& out, const Table& t, Format format) {
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+        for (std::size_t j = 0; j < t.rows[i].size(); ++j)
+            if (const double* v = std::get_if<double>(&t.rows[i][j]); v && !std::isfinite(*v))
+                throw NumericError("non-finite value in column '" +
+                                   (j < t.columns.size() ? t.columns[j] : std::string("?")) +
+                                   "' of row " + std::to_string(i + 1) +
+                                   (t.title.empty() ? std::string() : " of " + t.title) +
+                                   ": an input is outside the range this computation supports");
     TableWriter::Options o;
     o.title = format == Format::Csv ? std::string() : t.title;
     o.significant_digits = t.significant_digits;

@@ -33,6 +33,7 @@ struct Table {
     int significant_digits = 10;
 };
 
+// Throws NumericError naming the column and row of a NaN/Inf number before anything is written.
 void write_table(std::ostream& out, const Table& table, Format format);
 
 class TableWriter {
@@ -40,9 +41,10 @@ public:
     struct Options {
         std::string title;
         int significant_digits = 10;
-        // Throw NumericError naming the column on a NaN/Inf number (else written as nan/inf in
-        // CSV/Markdown and null in JSON).
-        bool reject_non_finite = false;
+        // Throw NumericError naming the column on a NaN/Inf number: no output carries one
+        // (README "Reliability"). Off only for tables that announce non-finite cells
+        // themselves (written as nan/inf in CSV/Markdown and null in JSON).
+        bool reject_non_finite = true;
     };
     // Writes the header (title, comments, columns) into the buffer.
     TableWriter(std::ostream& out, Format format, const std::vector<std::string>& comments,
