@@ -392,8 +392,17 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         // Per-station table (first model).
         {
             doc.heading(3, "Station table, " + in.models[0].model.info.short_name + ", " + ks);
+            // Bounded: past kMaxStationRows stations the table lists every step-th station
+            // and TD, and says so (the full table is `eou run` on the same inputs).
+            const std::size_t rows_n = r0.rows.size();
+            const std::size_t step =
+                rows_n <= kMaxStationRows
+                    ? 1
+                    : (rows_n + kMaxStationRows - 2) / (kMaxStationRows - 1);
             std::vector<std::vector<std::string>> srows;
-            for (const StationRow &row : r0.rows) {
+            for (std::size_t i = 0; i < rows_n; ++i) {
+                if (i % step != 0 && i + 1 != rows_n) continue;
+                const StationRow &row = r0.rows[i];
                 const StationUncertainty &u = row.k_sigma;
                 srows.push_back({fixed(row.md, 2), fixed(row.inc / units::kDeg, 3),
                                  fixed(row.azi / units::kDeg, 3), fixed(row.north, 3),
@@ -404,7 +413,11 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             }
             doc.table({"MD (m)", "inc (deg)", "azi (deg)", "N (m)", "E (m)", "TVD (m)", "σN (m)",
                        "σE (m)", "σTVD (m)", "major (m)", "minor (m)", "major azi (deg)"},
-                      srows, ks + " values; σ columns and semi-axes K-scaled, K = " + num(k, 4));
+                      srows, ks + " values; σ columns and semi-axes K-scaled, K = " + num(k, 4) +
+                                 (step == 1 ? std::string()
+                                            : "; one station in " + std::to_string(step) +
+                                                  " of " + std::to_string(rows_n) +
+                                                  ", and TD (all stations: eou run)"));
         }
     }
 

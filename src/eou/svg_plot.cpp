@@ -143,6 +143,32 @@ std::string tick_label(double v, bool log) {
 
 } // namespace
 
+std::vector<std::size_t> drawn_points(const Series &s) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    std::vector<std::size_t> out;
+    if (n <= kMaxDrawnPoints) {
+        out.resize(n);
+        for (std::size_t i = 0; i < n; ++i) out[i] = i;
+        return out;
+    }
+    out.push_back(0);
+    for (std::size_t b = 0; b < kDecimationRuns; ++b) {
+        const std::size_t lo = n * b / kDecimationRuns, hi = n * (b + 1) / kDecimationRuns;
+        std::size_t ext[4] = {lo, lo, lo, lo}; // min x, max x, min y, max y
+        for (std::size_t i = lo; i < hi; ++i) {
+            if (s.x[i] < s.x[ext[0]]) ext[0] = i;
+            if (s.x[i] > s.x[ext[1]]) ext[1] = i;
+            if (s.y[i] < s.y[ext[2]]) ext[2] = i;
+            if (s.y[i] > s.y[ext[3]]) ext[3] = i;
+        }
+        std::sort(ext, ext + 4);
+        for (std::size_t i : ext)
+            if (i > out.back()) out.push_back(i);
+    }
+    if (out.back() != n - 1) out.push_back(n - 1);
+    return out;
+}
+
 void write_svg(std::ostream &out, const Plot &p) {
     const double W = p.width, H = p.height;
     const double left = 90, right = 30, top = p.title.empty() ? 20 : 45, bottom = 60;
@@ -226,8 +252,9 @@ void write_svg(std::ostream &out, const Plot &p) {
     out << "<g clip-path=\"url(#" << esc(p.clip_id) << ")\">\n";
     for (const Series &s : p.series) {
         const std::string col = esc(s.color);
-        for (std::size_t i = 0;
-             i < s.y.size() && i < s.y_lo.size() && i < s.y_hi.size() && i < s.x.size(); ++i) {
+        const std::vector<std::size_t> shown = drawn_points(s);
+        for (std::size_t i : shown) {
+            if (i >= s.y_lo.size() || i >= s.y_hi.size()) break;
             if (!drawable(s.x[i], sx.log) || !drawable(s.y_lo[i], sy.log) ||
                 !drawable(s.y_hi[i], sy.log))
                 continue;
@@ -238,13 +265,13 @@ void write_svg(std::ostream &out, const Plot &p) {
         if (s.line) {
             out << "<polyline fill=\"none\" stroke=\"" << col << "\" stroke-width=\"1.8\""
                 << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << " points=\"";
-            for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+            for (std::size_t i : shown)
                 if (drawable(s.x[i], sx.log) && drawable(s.y[i], sy.log))
                     out << num(sx(s.x[i])) << ',' << num(sy(s.y[i])) << ' ';
             out << "\"/>\n";
         }
         if (s.markers)
-            for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+            for (std::size_t i : shown)
                 if (drawable(s.x[i], sx.log) && drawable(s.y[i], sy.log))
                     out << "<circle cx=\"" << num(sx(s.x[i])) << "\" cy=\"" << num(sy(s.y[i]))
                         << "\" r=\"2.5\" fill=\"" << col << "\"/>\n";

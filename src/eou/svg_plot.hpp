@@ -3,6 +3,7 @@
 // markers and vertical error bars. No dependencies; deterministic output (fixed number format).
 #pragma once
 
+#include <cstddef>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -37,6 +38,17 @@ struct Plot {
     std::string clip_id = "frame"; // unique per plot when several SVGs share one HTML page
     bool xmlns = true;             // false: no namespace attribute (inline SVG in HTML5)
 };
+
+// Bounded drawing: a series of more than kMaxDrawnPoints points is drawn decimated. Its points,
+// in order, are cut into kDecimationRuns runs of equal length, and each run keeps the points of
+// smallest and largest x and of smallest and largest y (plus the series' first and last point):
+// at most 4 * kDecimationRuns + 2 points, with every extreme and the envelope of the curve kept
+// exactly (a 760-px figure cannot show more). Axis ranges still come from every point.
+inline constexpr std::size_t kMaxDrawnPoints = 4000;
+inline constexpr std::size_t kDecimationRuns = 1000;
+
+// The indices of the points of `s` that are drawn, ascending.
+std::vector<std::size_t> drawn_points(const Series &s);
 
 // Points that cannot be drawn (non-finite, or <= 0 on a log axis) are skipped.
 void write_svg(std::ostream &out, const Plot &plot);

@@ -4,8 +4,12 @@
 // golden file modulo the date, version and source folder, bad inputs exit 2 with no file left.
 #include "test_util.hpp"
 
+#include "eou/svg_plot.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -215,6 +219,77 @@ TEST(Report, BadInputsLeaveNoFile) {
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find(bad + ":3:"), std::string::npos) << r.err;
     EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// Bounded work: a generated survey of 60000 stations gives a report no larger than a
+// 3000-station one's order of size -- at most kMaxStationRows table rows (every k-th station and
+// TD, said in the caption) and at most 4 * 1000 + 2 points per plotted line -- with the extremes
+// of every curve kept (svg::drawn_points, svg_plot.hpp).
+std::string generated_survey(std::size_t n) {
+    std::string s = "# latitude_deg: 60\n# gravity_mps2: 9.80665\n# btotal_nT: 50000\n"
+                    "# dip_deg: 72\n# declination_deg: 0\nmd,inc,azi\n";
+    for (std::size_t k = 0; k < n; ++k) {
+        const double inc = k == 0 ? 0.0 : std::min(85.0, 0.03 * static_cast<double>(k));
+        s += std::to_string(10 * k) + "," + std::to_string(inc) + ",30\n";
+    }
+    return s;
+}
+
+std::size_t count_of(const std::string &s, const std::string &what) {
+    std::size_t n = 0;
+    for (std::size_t p = 0; (p = s.find(what, p)) != std::string::npos; p += what.size()) ++n;
+    return n;
+}
+
+TEST(Report, LargeSurveyGivesABoundedReport) {
+    const std::string dir = eou::test::temp_dir();
+    const std::size_t n = 60000;
+    eou::test::write_file(dir + "/big.csv", generated_survey(n));
+    const auto r = run_cli({"report", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
+                            dir + "/big.csv", "--date", "2026-01-01", "-o", dir + "/big.html"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string html = read_file(dir + "/big.html");
+    EXPECT_LT(html.size(), 2u << 20) << "a 60000-station report should not grow with N";
+    EXPECT_EQ(check_well_formed(html), "");
+    // The station table: one row per step plus TD (the last MD, 599990 m) and the header row.
+    const std::size_t step = (n + 2000 - 2) / (2000 - 1);
+    EXPECT_NE(html.find("one station in " + std::to_string(step) + " of 60000, and TD"),
+              std::string::npos);
+    EXPECT_NE(html.find("<td>599990.00</td>"), std::string::npos) << "TD row kept";
+    EXPECT_LE(count_of(html, "<tr"), 2000u + 200u) << "station table + the small tables";
+    for (const std::string &svg : svgs(html)) {
+        std::size_t p = 0;
+        while ((p = svg.find("points=\"", p)) != std::string::npos) {
+            const std::size_t e = svg.find('"', p + 8);
+            EXPECT_LE(count_of(svg.substr(p, e - p), ","), 4002u);
+            p = e;
+        }
+    }
+}
+
+TEST(Report, PlotDecimationKeepsEveryExtreme) {
+    eou::svg::Series small;
+    for (int i = 0; i < 4000; ++i) {
+        small.x.push_back(i);
+        small.y.push_back(i % 7);
+    }
+    EXPECT_EQ(eou::svg::drawn_points(small).size(), 4000u) << "small series drawn whole";
+    eou::svg::Series s;
+    const std::size_t n = 100000;
+    for (std::size_t i = 0; i < n; ++i) {
+        s.x.push_back(static_cast<double>(i));
+        s.y.push_back(std::sin(0.01 * static_cast<double>(i)));
+    }
+    s.y[54321] = 1000.0; // a spike, and a dip
+    s.y[777] = -1000.0;
+    const auto d = eou::svg::drawn_points(s);
+    EXPECT_LE(d.size(), 4002u);
+    EXPECT_TRUE(std::is_sorted(d.begin(), d.end()));
+    EXPECT_EQ(std::adjacent_find(d.begin(), d.end()), d.end()) << "no index twice";
+    EXPECT_EQ(d.front(), 0u);
+    EXPECT_EQ(d.back(), n - 1);
+    for (std::size_t keep : {std::size_t{54321}, std::size_t{777}})
+        EXPECT_TRUE(std::binary_search(d.begin(), d.end(), keep)) << keep;
 }
 
 } // namespace
