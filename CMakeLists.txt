@@ -247,6 +247,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/signals_test.cpp
     tests/unit/streaming_test.cpp
     tests/unit/survey_test.cpp
+    tests/unit/suspicious_input_test.cpp
     tests/unit/table_test.cpp
     tests/unit/test_util.cpp
     tests/unit/tolerance_test.cpp

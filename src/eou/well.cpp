@@ -85,8 +85,28 @@ void WellPreparer::add(const Survey& chunk, WellGeometry& g, Positions& pos) {
                 if (longer_++ == 0) first_long_line_ = line;
                 longest_ = std::max(longest_, dmd);
             }
+            // A listed TVD is used by the depth-weighted terms; its change over a course must
+            // be the one the MD and inclinations give (within 1 % of the course + 5 cm for
+            // rounding and another position method): TVD > MD, a TVD that falls while the
+            // hole points down, or a TVD in another unit than the MD.
+            if (has_tvd) {
+                const double listed = chunk.tvd[k] - last_tvd_, computed = pos.tvd[k] - last_ctvd_;
+                if (std::abs(listed - computed) > 0.01 * dmd + 0.05 && tvd_bad_++ == 0) {
+                    first_tvd_line_ = line;
+                    first_tvd_md_ = chunk.md[k];
+                    first_tvd_listed_ = listed;
+                    first_tvd_computed_ = computed;
+                }
+            }
+        } else if (has_tvd && chunk.tvd[0] > chunk.md[0] + 0.05 && tvd_bad_++ == 0) {
+            first_tvd_line_ = line; // the tie-on: TVD and MD share a datum, so TVD <= MD
+            first_tvd_md_ = chunk.md[0];
+            first_tvd_listed_ = chunk.tvd[0];
+            first_tvd_computed_ = chunk.md[0];
         }
         last_md_ = chunk.md[k];
+        if (has_tvd) last_tvd_ = chunk.tvd[k];
+        last_ctvd_ = pos.tvd[k];
     }
 }
 
@@ -99,6 +119,13 @@ std::vector<std::string> WellPreparer::finish_warnings() const {
                     "inclination range [" + num(p.inc_min / units::kDeg) + ", " +
                     num(p.inc_max / units::kDeg) + "] deg (first at MD " + num(first_outside_md_) +
                     " m); results there are outside the model's validity");
+    if (tvd_bad_ > 0)
+        w.push_back(format_location({source_, first_tvd_line_, 0, ""}) + ": " +
+                    std::to_string(tvd_bad_) + " station(s) whose listed TVD disagrees with " +
+                    "MD and inclination (first at MD " + num(first_tvd_md_) + " m: TVD change " +
+                    num(first_tvd_listed_) + " m listed, " + num(first_tvd_computed_) +
+                    " m from the survey); TVD > MD, a falling TVD in a downward hole, or a TVD " +
+                    "in another unit? The listed TVD is used by the depth-dependent terms");
     if (longer_ > 0)
         w.push_back(format_location({source_, first_long_line_, 0, ""}) + ": " +
                     std::to_string(longer_) + " course(s) longer than 30.48 m (100 ft), " +

@@ -40,7 +40,8 @@ public:
     void add(const Survey& chunk, WellGeometry& geometry, Positions& positions);
 
     std::size_t stations() const { return count_; }
-    // The survey-wide warnings (inclination range, long courses), once every chunk is added.
+    // The survey-wide warnings (inclination range, long courses, a listed TVD that MD and
+    // inclination contradict), once every chunk is added.
     std::vector<std::string> finish_warnings() const;
     // Warnings raised at the first chunk (tie-on TVD assumed).
     const std::vector<std::string>& start_warnings() const { return start_warnings_; }
@@ -58,6 +59,10 @@ private:
     std::size_t outside_ = 0, longer_ = 0;
     double first_outside_md_ = 0, longest_ = 0;
     int first_outside_line_ = 0, first_long_line_ = 0;
+    double last_tvd_ = 0, last_ctvd_ = 0; // listed and computed TVD of the previous station
+    std::size_t tvd_bad_ = 0;
+    double first_tvd_md_ = 0, first_tvd_listed_ = 0, first_tvd_computed_ = 0;
+    int first_tvd_line_ = 0;
 };
 
 } // namespace eou

@@ -259,6 +259,25 @@ struct SurveyCsvReader::Impl {
             else if (meta_unit) du = *meta_unit;
             else if (md_unit_col) du = *md_unit_col;
             depth_unit = du;
+            // Legal but nearly certainly wrong: a unit suffix that the depth unit in force
+            // contradicts (md_ft read as metres because of --depth-unit m or '# depth_unit: m').
+            if (options.depth_unit || meta_unit) {
+                const std::string by = options.depth_unit
+                                           ? "--depth-unit " + depth_unit_name(du)
+                                           : "'# depth_unit: " + depth_unit_name(du) + "'";
+                auto contradicted = [&](int idx, const std::optional<DepthUnit>& col_unit) {
+                    if (idx < 0 || !col_unit || *col_unit == du) return;
+                    if (*col_unit != DepthUnit::Metre && du != DepthUnit::Metre) return; // feet
+                    const std::string& cname = col_names[static_cast<std::size_t>(idx)];
+                    warnings.push_back(header.source + ":" + std::to_string(lineno) + ":" +
+                                       std::to_string(idx + 1) + ": column '" + cname +
+                                       "' is named in " + depth_unit_name(*col_unit) +
+                                       " but its values are read in " + depth_unit_name(du) +
+                                       " (" + by + " wins); check the depth unit");
+                };
+                contradicted(idx_md, md_unit_col);
+                contradicted(idx_tvd, tvd_unit_col);
+            }
             md_factor = depth_unit_factor(du);
             tvd_factor = (!options.depth_unit && !meta_unit && tvd_unit_col) ? depth_unit_factor(*tvd_unit_col) : md_factor;
             header.azimuth_reference = options.azimuth_reference ? *options.azimuth_reference
