@@ -3,6 +3,7 @@
 #include "cli/memory_limit.hpp"
 
 #include "eou/error.hpp"
+#include "eou/io/table.hpp"
 
 #include <exception>
 #include <iostream>
@@ -11,12 +12,15 @@
 
 namespace eou::cli {
 
-void Context::warn(const std::string& message) const { err << "eou: warning: " << message << '\n'; }
+// Messages are one line each: user text in them (file names, keys) is escaped (io::line_safe).
+void Context::warn(const std::string& message) const {
+    err << "eou: warning: " << io::line_safe(message) << '\n';
+}
 
 namespace {
 
 int report(std::ostream& err, const std::string& message, int code) {
-    err << "eou: error: " << message << '\n';
+    err << "eou: error: " << io::line_safe(message) << '\n';
     return code;
 }
 
@@ -45,7 +49,7 @@ int run_action(const std::function<int()>& action, const std::string& command, s
     } catch (const InternalError& e) {
         return report(err, bug_report(e.what()), kExitInternal);
     } catch (const InputErrors& e) {
-        for (const auto& one : e.errors()) err << "eou: error: " << one.what() << '\n';
+        for (const auto& one : e.errors()) err << "eou: error: " << io::line_safe(one.what()) << '\n';
         return kExitBadInput;
     } catch (const Error& e) {
         // InputError, ModelError, NumericError, OutputError and option errors: bad input.

@@ -10,6 +10,7 @@
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/table.hpp"
 #include "eou/units.hpp"
 
 #include <unistd.h>
@@ -98,10 +99,10 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     outputs.commit();
     folder.keep();
     for (const auto& h : r.holes)
-        if (!h.error.empty()) ctx.err << "eou: error: " << h.error << '\n';
+        if (!h.error.empty()) ctx.err << "eou: error: " << io::line_safe(h.error) << '\n';
     ctx.out << "eou batch: " << r.holes.size() << " holes from " << files.size() << " files; " << r.unreadable
             << " unreadable, " << r.failed << " failing a tolerance; summary in "
-            << (std::filesystem::path(o.out_dir) / "summary.csv").string() << '\n';
+            << io::line_safe((std::filesystem::path(o.out_dir) / "summary.csv").string()) << '\n';
     if (r.unreadable) return kExitBadInput;
     if (r.failed) return kExitCheckFailed;
     return kExitOk;

@@ -41,10 +41,11 @@ int do_check(const ToolOptions& o, Context& ctx) {
         const std::vector<Finding> findings = check_model(m);
         std::size_t notes = 0;
         for (const Finding& x : findings) {
-            ctx.out << x.location << ": [" << x.tag << "] " << (x.note ? "note: " : "") << x.message << '\n';
+            ctx.out << io::line_safe(x.location) << ": [" << x.tag << "] " << (x.note ? "note: " : "")
+                    << io::line_safe(x.message) << '\n';
             notes += x.note;
         }
-        ctx.out << "# " << f << ": " << findings.size() - notes << " finding(s), ";
+        ctx.out << "# " << io::line_safe(f) << ": " << findings.size() - notes << " finding(s), ";
         if (notes) ctx.out << notes << " note(s), ";
         ctx.out << m.terms.size() << " terms\n";
         total += findings.size() - notes;
@@ -90,7 +91,7 @@ int do_convert(const ToolOptions& o, Context& ctx) {
 int do_hash(const ToolOptions& o, Context& ctx) {
     for (const std::string& f : o.files) {
         const ToolModel m = io::load_model_file(f);
-        ctx.out << model_hash(m) << "  " << f << '\n';
+        ctx.out << model_hash(m) << "  " << io::line_safe(f) << '\n';
     }
     return kExitOk;
 }

@@ -1,11 +1,15 @@
 // Inputs that are legal but nearly certainly wrong give a warning on stderr (never silence, never
 // a refusal): a listed TVD that MD and inclination contradict, a depth-unit suffix that the
 // depth unit in force contradicts, a dead (constant) sensor axis in a calibration recording.
-// The shipped surveys and the thesis recording stay free of these warnings.
+// The shipped surveys and the thesis recording stay free of these warnings. Messages that echo
+// user text are one line each.
 #include "test_util.hpp"
+
+#include "eou/io/table.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -111,6 +115,46 @@ TEST(SuspiciousInput, DeadCalibrationAxisIsWarned) {
               std::string::npos)
         << r.err;
     EXPECT_EQ(r.err.find("accel output"), std::string::npos) << r.err;
+}
+
+} // namespace
+
+namespace {
+
+// Messages that echo user text stay one line each (io::line_safe): a file name holding a newline
+// or an escape sequence cannot forge an "eou: error:" line or a finding of `eou model check`.
+TEST(MessageEscaping, FileNamesInMessagesAreOneLine) {
+    EXPECT_EQ(eou::io::line_safe("a\nb\r\x1b[31m\tc"), "a\\nb\\r\\x1b[31m\tc");
+    EXPECT_EQ(eou::io::line_safe("plain/path name.yaml"), "plain/path name.yaml");
+    const std::string dir = eou::test::temp_dir();
+    const std::string good = dir + "/ok\nforged: [X] 0 finding(s).yaml";
+    const std::string bad = dir + "/bad\neou: error: forged.yaml";
+    eou::test::write_file(good, eou::test::read_file(source_path("models/iscwsa-mwd-rev5.yaml")));
+    eou::test::write_file(bad,
+                          eou::test::read_file(source_path("tests/cli/models/unknown-key.yaml")));
+    auto r = run_cli({"model", "check", good});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("/ok\\nforged: [X] 0 finding(s).yaml: 0 finding(s)"), std::string::npos)
+        << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    r = run_cli({"model", "hash", good});
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    r = run_cli({"model", "check", bad});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("/bad\\neou: error: forged.yaml:"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    // A warning naming the survey file.
+    const std::string survey = dir + "/s\n.csv";
+    eou::test::write_file(survey, "md_ft,inc,azi\n0,0,0\n30,10,0\n");
+    r = run_cli({"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s", survey,
+                 "--depth-unit", "m", "--gravity", "9.80665", "--btotal", "50000", "--dip", "72",
+                 "--declination", "0"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("eou: warning: " + dir + "/s\\n.csv:1:1: column 'md_ft'"),
+              std::string::npos)
+        << r.err;
+    for (std::size_t p = 0, e; (e = r.err.find('\n', p)) != std::string::npos; p = e + 1)
+        EXPECT_EQ(r.err.compare(p, 5, "eou: "), 0) << "unmarked line in\n" << r.err;
 }
 
 } // namespace

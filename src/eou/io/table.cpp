@@ -156,6 +156,17 @@ void append_line_safe(std::string& out, std::string_view s) {
     }
 }
 
+} // namespace
+
+std::string line_safe(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    append_line_safe(out, s);
+    return out;
+}
+
+namespace {
+
 // RFC 4180: a field holding a comma, a double quote, CR or LF is quoted, quotes doubled.
 void append_csv(std::string& out, std::string_view s) {
     if (s.find_first_of(",\"\n\r") == std::string_view::npos) {

@@ -78,6 +78,11 @@ private:
     std::size_t field_ = 0, rows_ = 0;
 };
 
+// `s` with control characters (C0 except tab, and DEL) written visibly as \n, \r, \xHH: one
+// line whatever it holds. Every message that echoes user text (file names, keys, names) goes
+// through it, as the table headers do, so a file named "a\nb.yaml" cannot forge a line.
+std::string line_safe(std::string_view s);
+
 // Appends a double with `digits` significant digits (shortest form within that precision).
 // Non-finite values are written as "nan"/"inf" -- callers must have announced them.
 void append_number(std::string& out, double value, int digits);
