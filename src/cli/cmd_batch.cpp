@@ -117,7 +117,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--model,-m", o->model, std::string("IPM YAML file (default ") + kDefaultModel + ")");
     cmd->add_option("--out-dir,-d", o->out_dir, "Output folder for <hole>.csv and summary.csv/.md")->capture_default_str();
     cmd->add_option("--tolerance,-t", o->tolerances, "Tolerance AXIS=LIMIT, repeatable: h=5cm, h=1:75, n=2cm, tvd=10cm");
-    cmd->add_option("--jobs,-j", o->jobs, "Worker threads (default: all cores)");
+    cmd->add_option("--jobs,-j", o->jobs, "Worker threads (default: all cores)")->check(unsigned_in(0, kMaxJobs));
     cmd->add_option("--sigma", o->sigma, "Scale K of the reported sigmas and semi-axes")->capture_default_str();
     cmd->add_option("--format,-f", o->format, "Per-hole output: csv, or md (csv plus a Markdown table)")->check(CLI::IsMember({"csv", "md", "markdown"}))->capture_default_str();
     cmd->add_option("--input-format", o->input_format, "Override format detection: survey, displacement or a0a180")->check(CLI::IsMember({"survey", "displacement", "a0a180"}));

@@ -306,13 +306,21 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     // rows of shards 1..N concatenated are the rows of one run over all offsets.
     std::string shard_note;
     if (!o.shard.empty()) {
-        unsigned long si = 0, sn = 0;
-        char slash = 0, extra = 0;
-        std::istringstream ss(o.shard);
-        if (!(ss >> si >> slash >> sn) || slash != '/' || (ss >> extra) || sn == 0 || si == 0 ||
-            si > sn)
+        // Digits only: ">>" into an unsigned read "1/-1" as 1 of 2^64-1 parts (an empty shard,
+        // every offset silently dropped). N is at most 1e6, so (I - 1) * offsets cannot wrap.
+        std::size_t si = 0, sn = 0;
+        const std::size_t slash = o.shard.find('/');
+        auto digits = [](std::string_view t, std::size_t &v) {
+            const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+            return !t.empty() && t[0] != '+' && t[0] != '-' && ec == std::errc() &&
+                   p == t.data() + t.size();
+        };
+        const std::string_view text(o.shard);
+        if (slash == std::string::npos || !digits(text.substr(0, slash), si) ||
+            !digits(text.substr(slash + 1), sn) || sn == 0 || si == 0 || si > sn || sn > 1000000)
             throw InputError({"--shard", 0, 0, ""},
-                             "\"" + o.shard + "\" is not a shard; expected I/N with 1 <= I <= N");
+                             "\"" + o.shard +
+                                 "\" is not a shard; expected I/N with 1 <= I <= N <= 1000000");
         const std::size_t m = offsets.size();
         const std::size_t a = (si - 1) * m / sn, b = si * m / sn;
         shard_note = "shard " + std::to_string(si) + "/" + std::to_string(sn) + ": offsets " +
@@ -504,7 +512,8 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
                   "Evaluate every offset even when a bound proves SF >= --sf-cutoff");
     cmd->add_option("--shard", o->shard,
                     "I/N: only the I-th of N contiguous parts of the offset list (batch jobs)");
-    cmd->add_option("--jobs,-j", o->jobs, "Worker threads over the offsets (default: all cores)");
+    cmd->add_option("--jobs,-j", o->jobs, "Worker threads over the offsets (default: all cores)")
+        ->check(unsigned_in(0, kMaxJobs));
     o->well.add(*cmd);
     add_format_output_options(*cmd, o->format, o->output);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });

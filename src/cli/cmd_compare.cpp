@@ -147,7 +147,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--format,-f", o->format, "csv, md or json")->check(CLI::IsMember({"csv", "md", "markdown", "json"}))->capture_default_str();
     cmd->add_option("--output,-o", o->output, "Output file (atomic); - for stdout")->capture_default_str();
     cmd->add_option("--output-unit", o->output_unit, "m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
-    cmd->add_option("--jobs,-j", o->jobs, "Threads")->capture_default_str();
+    cmd->add_option("--jobs,-j", o->jobs, "Threads")->check(unsigned_in(0, kMaxJobs))->capture_default_str();
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Also rank each gyro model with its drift/random-walk terms replaced by a random "
                     "azimuth term of this 1-sigma (0.25deg) or of an 'eou ekf --result' file");

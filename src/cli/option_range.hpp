@@ -23,6 +23,9 @@ struct RealRange {
 // The K of "K sigma" (--sigma of run, compare, report, overlap, batch).
 inline constexpr RealRange kSigmaScale{0, 100, "", true, false};
 
+// Worker threads of --jobs (0 = all cores where a subcommand says so).
+inline constexpr std::uint64_t kMaxJobs = 1024;
+
 // "[1e-06, 1e+09] Hz", "(0, 100]".
 std::string range_text(const RealRange& r);
 

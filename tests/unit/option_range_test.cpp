@@ -143,4 +143,54 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
     }
 }
 
+// Counts and indices from options and files: no wrap-around, no saturation, no undefined
+// float-to-int conversion. "--shard 1/-1" once read as shard 1 of 2^64-1 (every offset silently
+// dropped, exit 0); a .COF degree of 1e300 was cast to int before its range was checked.
+TEST(OptionRange, CountsAndIndicesRefuseOverflow) {
+    const std::string dir = eou::test::temp_dir();
+    const std::string cl = source_path("tests/data/clearance/surveys/");
+    const std::vector<std::string> clearance{"clearance", "--reference", cl + "reference-well.csv",
+                                             "--offset", cl + "01-well.csv", "-m",
+                                             source_path("models/iscwsa-mwd-rev4.yaml")};
+    for (const char* shard :
+         {"1/-1", "-1/2", "+1/2", "1/2000000", "1/18446744073709551617", "1/"}) {
+        auto a = clearance;
+        a.insert(a.end(), {"--shard", shard});
+        const auto r = run_cli(a);
+        EXPECT_EQ(r.exit_code, 2) << shard << "\n" << r.err;
+        EXPECT_NE(r.err.find("--shard: \"" + std::string(shard) + "\" is not a shard"),
+                  std::string::npos)
+            << r.err;
+        EXPECT_EQ(r.out, "");
+    }
+    auto a = clearance;
+    a.insert(a.end(), {"--shard", "1/1"});
+    EXPECT_EQ(run_cli(a).exit_code, 0);
+    for (const char* cmd : {"compare", "clearance", "batch"}) {
+        std::vector<std::string> args;
+        if (std::string(cmd) == "compare")
+            args = {"compare", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
+                    source_path("surveys/iscwsa-1.csv"), "-t", "h=5m"};
+        else if (std::string(cmd) == "clearance")
+            args = clearance;
+        else
+            args = {"batch", source_path("tests/data/batch/disp_hand.csv"), "-d", dir};
+        args.insert(args.end(), {"--jobs", "4294967295"});
+        const auto r = run_cli(args);
+        EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+        EXPECT_NE(r.err.find("--jobs: 4294967295 is outside the accepted range [0, 1024]"),
+                  std::string::npos)
+            << cmd << "\n" << r.err;
+    }
+    const std::string cof = eou::test::read_file(source_path("models/magnetic/WMM2025.COF"));
+    eou::test::write_file(dir + "/bad.COF",
+                          cof.substr(0, cof.find('\n') + 1) +
+                              "  1e300  0  -29351.8       0.0       12.0        0.0\n");
+    const auto r = run_cli({"magref", "--lat", "10", "--lon", "10", "--date", "2026-01-01",
+                            "--magnetic-model", dir + "/bad.COF"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("bad.COF:2:3: degree n must be an integer in [1, 13]"), std::string::npos)
+        << r.err;
+}
+
 } // namespace

@@ -81,9 +81,13 @@ GeomagModel read_geomag_cof(std::istream& in, const std::string& name) {
                 fail(f[i].column, "cannot parse \"" + std::string(f[i].text) + "\" as a finite number");
             v[i] = *x;
         }
-        const int n = static_cast<int>(v[0]), m = static_cast<int>(v[1]);
-        if (v[0] != n || n < 1 || n > 13) fail(f[0].column, "degree n must be an integer in [1, 13]");
-        if (v[1] != m || m < 0 || m > n) fail(f[1].column, "order m must be an integer in [0, n]");
+        // Range first, conversion second: casting 1e300 to int is undefined behaviour.
+        if (!(v[0] >= 1 && v[0] <= 13 && v[0] == std::floor(v[0])))
+            fail(f[0].column, "degree n must be an integer in [1, 13]");
+        const int n = static_cast<int>(v[0]);
+        if (!(v[1] >= 0 && v[1] <= n && v[1] == std::floor(v[1])))
+            fail(f[1].column, "order m must be an integer in [0, n]");
+        const int m = static_cast<int>(v[1]);
         if (m == 0 && (v[3] != 0 || v[5] != 0))
             fail(f[3].column, "h and hdot must be 0 for order m = 0");
         rows.push_back({n, m, v[2], v[3], v[4], v[5]});
