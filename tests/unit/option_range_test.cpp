@@ -99,6 +99,9 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
         eou::test::read_file(source_path("tests/data/calibrate/thesis_table_III_1.csv"));
     cal.replace(cal.find("716.2084308"), 11, "1e308");
     eou::test::write_file(dir + "/cal.csv", cal);
+    eou::test::write_file(dir + "/raw.csv", "md,gx_mps2,gy_mps2,gz_mps2,bx_nT,by_nT,bz_nT\n"
+                                            "0,0,0,9.8,20000,0,45000\n"
+                                            "10,1e200,0,9.8,20000,0,45000\n");
     const std::string ov = source_path("tests/data/overlap/");
     const std::string cl = source_path("tests/data/clearance/surveys/");
     const std::vector<std::string> overlap{"overlap", "-s", ov + "col1.csv", "-s", ov + "col2.csv",
@@ -117,6 +120,7 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
         {{"allan", "-i", dir + "/log.csv", "--rate", "inf"}, "--rate: inf Hz is outside"},
         {{"allan", "-i", dir + "/huge.csv", "--rate", "1"}, "column 'gz_dps': the deviation"},
         {{"calibrate", "-i", dir + "/cal.csv"}, "cal.csv:13: x = 1e+308 deg/s is outside"},
+        {{"survey", dir + "/raw.csv"}, "raw.csv:3:4: 1e200 is outside the accepted range"},
         {{"calibrate", "-i", dir + "/cal.csv", "--rate-dps", "1e308"}, "--rate-dps: 1e+308 deg/s"},
         {with(overlap, {"--diameter", "1e300m"}), "--diameter: 1e+300 m is outside the accepted"},
         {with(overlap, {"--diameter", "0.88m", "--sigma", "1e308"}), "--sigma: 1e+308 is outside"},

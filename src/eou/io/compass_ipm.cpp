@@ -382,7 +382,8 @@ private:
             if (!terms.count(name)) fail(ext_line[name], 1, "#x-eou-weighting names term '" + name + "' that has no rows");
         // Term options of eou that the COMPASS table has no column for.
         for (const auto& [name, exts] : options) {
-            auto it = std::find_if(m.terms.begin(), m.terms.end(), [&](const ErrorTerm& t) { return t.code == name; });
+            const std::string& code = name; // clang 14 cannot capture a structured binding
+            auto it = std::find_if(m.terms.begin(), m.terms.end(), [&](const ErrorTerm& t) { return t.code == code; });
             for (const Ext* e : exts) {
                 if (it == m.terms.end()) fail(e->line, 1, "#" + e->key + " names term '" + name + "' that has no rows");
                 const std::string& v = e->f[1];

@@ -176,6 +176,11 @@ RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
             } else if (!std::isfinite(*x)) {
                 error(lineno, f.second, std::string(f.first) + " is not a finite number");
                 ok = false;
+            } else if (std::abs(*x) > 1e15) {
+                // Bounded so that the squares behind |g|, |b| and the toolfaces stay finite.
+                error(lineno, f.second, std::string(f.first) +
+                                            " is outside the accepted range [-1e15, 1e15]");
+                ok = false;
             } else {
                 v = *x;
             }
