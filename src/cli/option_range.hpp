@@ -15,7 +15,7 @@ namespace eou::cli {
 
 struct RealRange {
     double lo, hi;
-    const char* unit = ""; // shown after the numbers ("" for a plain factor)
+    const char *unit = ""; // shown after the numbers ("" for a plain factor)
     bool lo_open = false;  // (lo, ... instead of [lo, ...
     bool hi_open = false;
 };
@@ -27,13 +27,13 @@ inline constexpr RealRange kSigmaScale{0, 100, "", true, false};
 inline constexpr std::uint64_t kMaxJobs = 1024;
 
 // "[1e-06, 1e+09] Hz", "(0, 100]".
-std::string range_text(const RealRange& r);
+std::string range_text(const RealRange &r);
 
 // Empty when `v` is finite and in `r`, else "<v> <unit> is outside the accepted range ...".
-std::string range_problem(double v, const RealRange& r);
+std::string range_problem(double v, const RealRange &r);
 
 // Throws InputError naming `what` (an option or field) when range_problem(v, r) is not empty.
-void check_range(std::string_view what, double v, const RealRange& r);
+void check_range(std::string_view what, double v, const RealRange &r);
 
 // CLI11 validators (->check(real_in({...}))); they leave the help text unchanged and let text
 // that is not a number reach CLI11's own "Could not convert" message.

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
     eou::fuzz::expect_clean([&] {
         std::istringstream in(eou::fuzz::as_text(data, size));
         const eou::GeomagModel m = eou::io::read_geomag_cof(in, "fuzz.COF");
@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         p.year = m.valid_from;
         const eou::GeomagField f = eou::evaluate_geomag(m, p);
         for (double v : {f.x, f.y, f.z, f.h, f.f, f.x_dot, f.f_dot})
-            if (!std::isfinite(v)) __builtin_trap();
+            if (!std::isfinite(v))
+                __builtin_trap();
     });
     return 0;
 }

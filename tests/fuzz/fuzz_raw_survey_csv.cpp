@@ -9,16 +9,17 @@
 #include <cmath>
 #include <sstream>
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
     eou::fuzz::expect_clean([&] {
         std::istringstream in(eou::fuzz::as_text(data, size));
         const eou::io::RawSurveyLog log = eou::io::read_raw_survey_csv(in, "fuzz.csv");
-        for (const auto& r : log.readings) {
+        for (const auto &r : log.readings) {
             const eou::Vec3 b = log.has_b ? r.b : eou::Vec3{1, 0, 0};
             const eou::StationAttitude a = eou::magnetic_attitude(r.g, b, 0.05 * 3.14159265 / 180);
-            for (double v : {a.inc, a.azi, a.gravity_toolface, a.magnetic_toolface, a.gtotal,
-                             a.btotal, a.dip})
-                if (!std::isfinite(v)) __builtin_trap();
+            for (double v :
+                 {a.inc, a.azi, a.gravity_toolface, a.magnetic_toolface, a.gtotal, a.btotal, a.dip})
+                if (!std::isfinite(v))
+                    __builtin_trap();
         }
     });
     return 0;

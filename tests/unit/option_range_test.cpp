@@ -36,20 +36,23 @@ TEST(OptionRange, RealValidatorAcceptsInsideAndNamesTheRangeOutside) {
     try {
         eou::cli::check_range("--k", 1e308, open);
         FAIL() << "accepted";
-    } catch (const eou::InputError& e) {
+    } catch (const eou::InputError &e) {
         EXPECT_EQ(std::string(e.what()), "--k: 1e+308 is outside the accepted range (0, 100]");
     }
 }
 
 TEST(OptionRange, IntegerValidatorsRefuseWrapAroundAndSaturation) {
     auto u = eou::cli::unsigned_in(0, std::numeric_limits<std::uint64_t>::max());
-    for (std::string ok : {"0", "1", "18446744073709551615"}) EXPECT_EQ(u(ok), "") << ok;
-    for (std::string bad : {"-1", "-2", "18446744073709551616", "99999999999999999999999", "1e3",
-                            "0x10", "", " 1"})
+    for (std::string ok : {"0", "1", "18446744073709551615"})
+        EXPECT_EQ(u(ok), "") << ok;
+    for (std::string bad :
+         {"-1", "-2", "18446744073709551616", "99999999999999999999999", "1e3", "0x10", "", " 1"})
         EXPECT_NE(u(bad), "") << bad;
     auto i = eou::cli::integer_in(-5, 5);
-    for (std::string ok : {"-5", "0", "+5"}) EXPECT_EQ(i(ok), "") << ok;
-    for (std::string bad : {"-6", "6", "9223372036854775808", "1.5"}) EXPECT_NE(i(bad), "") << bad;
+    for (std::string ok : {"-5", "0", "+5"})
+        EXPECT_EQ(i(ok), "") << ok;
+    for (std::string bad : {"-6", "6", "9223372036854775808", "1.5"})
+        EXPECT_NE(i(bad), "") << bad;
     // Text that is not a number at all is left to CLI11's "Could not convert" for reals.
     auto r = eou::cli::real_in({0, 1});
     std::string word = "abc";
@@ -64,7 +67,7 @@ TEST(OptionRange, TableWriterNeverWritesANonFiniteNumber) {
     try {
         eou::io::write_table(out, t, eou::io::Format::Csv);
         FAIL() << "written: " << out.str();
-    } catch (const eou::NumericError& e) {
+    } catch (const eou::NumericError &e) {
         EXPECT_NE(std::string(e.what()).find("column 'b' of row 2"), std::string::npos) << e.what();
     }
     EXPECT_EQ(out.str(), "") << "nothing is written before the check";
@@ -79,9 +82,10 @@ struct Probe {
     std::string stderr_has;
 };
 
-std::string csv_of(const std::string& header, const std::vector<std::string>& rows) {
+std::string csv_of(const std::string &header, const std::vector<std::string> &rows) {
     std::string s = header + "\n";
-    for (const auto& r : rows) s += r + "\n";
+    for (const auto &r : rows)
+        s += r + "\n";
     return s;
 }
 
@@ -104,11 +108,15 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
                                             "10,1e200,0,9.8,20000,0,45000\n");
     const std::string ov = source_path("tests/data/overlap/");
     const std::string cl = source_path("tests/data/clearance/surveys/");
-    const std::vector<std::string> overlap{"overlap", "-s", ov + "col1.csv", "-s", ov + "col2.csv",
-                                           "-m", ov + "column.yaml", "--spacing", "0.75m",
-                                           "--min-overlap", "0.5m"};
-    const std::vector<std::string> clearance{"clearance", "--reference", cl + "reference-well.csv",
-                                             "--offset", cl + "01-well.csv", "-m",
+    const std::vector<std::string> overlap{
+        "overlap",   "-s",    ov + "col1.csv", "-s",  ov + "col2.csv", "-m", ov + "column.yaml",
+        "--spacing", "0.75m", "--min-overlap", "0.5m"};
+    const std::vector<std::string> clearance{"clearance",
+                                             "--reference",
+                                             cl + "reference-well.csv",
+                                             "--offset",
+                                             cl + "01-well.csv",
+                                             "-m",
                                              source_path("models/iscwsa-mwd-rev4.yaml")};
     auto with = [](std::vector<std::string> a, std::vector<std::string> more) {
         a.insert(a.end(), more.begin(), more.end());
@@ -138,7 +146,7 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
           "--seed", "99999999999999999999"},
          "--seed: 99999999999999999999 is outside"},
     };
-    for (const auto& p : probes) {
+    for (const auto &p : probes) {
         const auto r = run_cli(p.args);
         const std::string what = p.args[0] + " " + p.args.back();
         EXPECT_EQ(r.exit_code, 2) << what << "\n" << r.err;
@@ -153,10 +161,14 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
 TEST(OptionRange, CountsAndIndicesRefuseOverflow) {
     const std::string dir = eou::test::temp_dir();
     const std::string cl = source_path("tests/data/clearance/surveys/");
-    const std::vector<std::string> clearance{"clearance", "--reference", cl + "reference-well.csv",
-                                             "--offset", cl + "01-well.csv", "-m",
+    const std::vector<std::string> clearance{"clearance",
+                                             "--reference",
+                                             cl + "reference-well.csv",
+                                             "--offset",
+                                             cl + "01-well.csv",
+                                             "-m",
                                              source_path("models/iscwsa-mwd-rev4.yaml")};
-    for (const char* shard :
+    for (const char *shard :
          {"1/-1", "-1/2", "+1/2", "1/2000000", "1/18446744073709551617", "1/"}) {
         auto a = clearance;
         a.insert(a.end(), {"--shard", shard});
@@ -170,11 +182,16 @@ TEST(OptionRange, CountsAndIndicesRefuseOverflow) {
     auto a = clearance;
     a.insert(a.end(), {"--shard", "1/1"});
     EXPECT_EQ(run_cli(a).exit_code, 0);
-    for (const char* cmd : {"compare", "clearance", "batch"}) {
+    for (const char *cmd : {"compare", "clearance", "batch"}) {
         std::vector<std::string> args;
         if (std::string(cmd) == "compare")
-            args = {"compare", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
-                    source_path("surveys/iscwsa-1.csv"), "-t", "h=5m"};
+            args = {"compare",
+                    "-m",
+                    source_path("models/iscwsa-mwd-rev5.yaml"),
+                    "-s",
+                    source_path("surveys/iscwsa-1.csv"),
+                    "-t",
+                    "h=5m"};
         else if (std::string(cmd) == "clearance")
             args = clearance;
         else
@@ -184,7 +201,8 @@ TEST(OptionRange, CountsAndIndicesRefuseOverflow) {
         EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
         EXPECT_NE(r.err.find("--jobs: 4294967295 is outside the accepted range [0, 1024]"),
                   std::string::npos)
-            << cmd << "\n" << r.err;
+            << cmd << "\n"
+            << r.err;
     }
     const std::string cof = eou::test::read_file(source_path("models/magnetic/WMM2025.COF"));
     eou::test::write_file(dir + "/bad.COF",

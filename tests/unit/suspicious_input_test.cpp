@@ -18,10 +18,11 @@ namespace {
 using eou::test::run_cli;
 using eou::test::source_path;
 
-const std::vector<std::string> kWell = {"--gravity", "9.80665", "--btotal", "50000", "--dip",
-                                        "72",        "--declination", "0", "--latitude", "60"};
+const std::vector<std::string> kWell = {"--gravity",  "9.80665", "--btotal",      "50000",
+                                        "--dip",      "72",      "--declination", "0",
+                                        "--latitude", "60"};
 
-eou::test::CliResult run_on(const std::string& csv, std::vector<std::string> extra = {}) {
+eou::test::CliResult run_on(const std::string &csv, std::vector<std::string> extra = {}) {
     const std::string path = eou::test::temp_dir() + "/s.csv";
     eou::test::write_file(path, csv);
     std::vector<std::string> a{"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s", path};
@@ -32,9 +33,9 @@ eou::test::CliResult run_on(const std::string& csv, std::vector<std::string> ext
 
 TEST(SuspiciousInput, ListedTvdThatMdContradictsIsWarned) {
     struct Case {
-        const char* what;
-        const char* csv;
-        const char* line;
+        const char *what;
+        const char *csv;
+        const char *line;
     };
     const Case bad[] = {
         {"TVD > MD over a course", "md,inc,azi,tvd\n0,0,0,0\n30,10,0,29.9\n60,20,0,70\n",
@@ -44,13 +45,14 @@ TEST(SuspiciousInput, ListedTvdThatMdContradictsIsWarned) {
         {"TVD in feet, MD in m", "md,inc,azi,tvd\n0,0,0,0\n30,0,0,98.4\n60,0,0,196.9\n",
          "s.csv:3:"},
     };
-    for (const auto& c : bad) {
+    for (const auto &c : bad) {
         const auto r = run_on(c.csv);
         EXPECT_EQ(r.exit_code, 0) << c.what << "\n" << r.err;
-        EXPECT_NE(r.err.find(std::string("/") + c.line + " "), std::string::npos)
-            << c.what << "\n" << r.err;
+        EXPECT_NE(r.err.find(std::string("/") + c.line + " "), std::string::npos) << c.what << "\n"
+                                                                                  << r.err;
         EXPECT_NE(r.err.find("listed TVD disagrees with MD and inclination"), std::string::npos)
-            << c.what << "\n" << r.err;
+            << c.what << "\n"
+            << r.err;
     }
     // Consistent TVDs (rounded to 0.01 m, as the ISCWSA workbooks list them) and an upward
     // (inc > 90) course whose TVD legitimately falls: no warning.
@@ -62,9 +64,9 @@ TEST(SuspiciousInput, ListedTvdThatMdContradictsIsWarned) {
     const auto up = run_on("md,inc,azi,tvd\n0,0,0,0\n30,0,0,30\n60,0,0,60\n90,90,0,79.1\n"
                            "120,100,0,76.49\n");
     EXPECT_EQ(up.err.find("listed TVD"), std::string::npos) << up.err;
-    for (const char* s : {"surveys/iscwsa-1.csv", "surveys/iscwsa-2.csv"}) {
-        const auto r = run_cli({"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
-                                source_path(s)});
+    for (const char *s : {"surveys/iscwsa-1.csv", "surveys/iscwsa-2.csv"}) {
+        const auto r = run_cli(
+            {"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s", source_path(s)});
         EXPECT_EQ(r.err.find("listed TVD"), std::string::npos) << s << "\n" << r.err;
     }
 }
@@ -84,7 +86,7 @@ TEST(SuspiciousInput, UnitSuffixContradictedByTheDepthUnitIsWarned) {
         << r.err;
     EXPECT_NE(r.err.find("s.csv:2:4: column 'tvd_m'"), std::string::npos) << r.err;
     // Agreeing or absent suffixes, ft against usft: no warning.
-    for (const auto& [text, unit] : std::vector<std::pair<std::string, std::string>>{
+    for (const auto &[text, unit] : std::vector<std::pair<std::string, std::string>>{
              {"md_ft,inc,azi\n0,0,0\n30,10,0\n", "usft"},
              {"md,inc,azi\n0,0,0\n30,10,0\n", "ft"},
              {"md_m,inc,azi\n0,0,0\n30,10,0\n", "m"}}) {
@@ -104,13 +106,15 @@ TEST(SuspiciousInput, DeadCalibrationAxisIsWarned) {
     for (std::size_t p = 0, e; p < text.size(); p = e + 1) {
         e = text.find('\n', p);
         std::string line = text.substr(p, e - p);
-        if (line.rfind("gyro,", 0) == 0) line = line.substr(0, line.rfind(',') + 1) + "0";
+        if (line.rfind("gyro,", 0) == 0)
+            line = line.substr(0, line.rfind(',') + 1) + "0";
         dead += line + "\n";
     }
     eou::test::write_file(dir + "/dead.csv", dead);
     r = run_cli({"calibrate", "-i", dir + "/dead.csv"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("eou: warning: " + dir + "/dead.csv:13: gyro output z reads 0 in all 6 "
+    EXPECT_NE(r.err.find("eou: warning: " + dir +
+                         "/dead.csv:13: gyro output z reads 0 in all 6 "
                          "rows: a dead or disconnected sensor axis?"),
               std::string::npos)
         << r.err;
