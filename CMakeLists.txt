@@ -165,6 +165,7 @@ set(EOU_CLI_SOURCES
   src/cli/follow.cpp
   src/cli/magnetic_options.cpp
   src/cli/memory_limit.cpp
+  src/cli/option_range.cpp
   src/cli/overlap_io.cpp
   src/cli/parallel.cpp
   src/cli/process.cpp
@@ -240,6 +241,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/kalman_test.cpp
     tests/unit/known_answer_test.cpp
     tests/unit/memory_limit_test.cpp
+    tests/unit/option_range_test.cpp
     tests/unit/model_check_test.cpp
     tests/unit/model_roundtrip_test.cpp
     tests/unit/output_targets_test.cpp
@@ -254,6 +256,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/signals_test.cpp
     tests/unit/streaming_test.cpp
     tests/unit/survey_test.cpp
+    tests/unit/suspicious_input_test.cpp
     tests/unit/table_test.cpp
     tests/unit/test_util.cpp
     tests/unit/tolerance_test.cpp
@@ -337,9 +340,11 @@ if(EOU_BUILD_FUZZ)
     tests/fuzz/fuzz_compass_ipm.cpp
     tests/fuzz/fuzz_datasheet_yaml.cpp
     tests/fuzz/fuzz_ekf_scenario.cpp
+    tests/fuzz/fuzz_geomag_cof.cpp
     tests/fuzz/fuzz_inclinometer.cpp
     tests/fuzz/fuzz_ipm_yaml.cpp
     tests/fuzz/fuzz_iscwsa_json.cpp
+    tests/fuzz/fuzz_raw_survey_csv.cpp
     tests/fuzz/fuzz_sensor_log.cpp
     tests/fuzz/fuzz_survey_csv.cpp
     tests/fuzz/fuzz_tolerance.cpp

@@ -1,6 +1,7 @@
 // eou batch -- inclinometer logs -> per-hole tables + summary (driver: cli/batch_driver.hpp;
 // library: eou/batch.hpp).
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/progress.hpp"
 #include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
@@ -10,6 +11,7 @@
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/table.hpp"
 #include "eou/units.hpp"
 
 #include <unistd.h>
@@ -56,6 +58,7 @@ std::string default_model() {
 
 int execute(const BatchCliOptions& o, Context& ctx) {
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     if (!(o.checksum_limit > 0)) throw Error("--checksum-limit must be > 0 (a multiple of sigma)");
     BatchDriverOptions driver;
     BatchOptions& bo = driver.batch;
@@ -121,10 +124,10 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     outputs.commit();
     folder.keep();
     for (const auto& h : r.holes)
-        if (!h.error.empty()) ctx.err << "eou: error: " << h.error << '\n';
+        if (!h.error.empty()) ctx.err << "eou: error: " << io::line_safe(h.error) << '\n';
     ctx.out << "eou batch: " << r.holes.size() << " holes from " << files.size() << " files; " << r.unreadable
             << " unreadable, " << r.failed << " failing a tolerance; summary in "
-            << (std::filesystem::path(o.out_dir) / "summary.csv").string() << '\n';
+            << io::line_safe((std::filesystem::path(o.out_dir) / "summary.csv").string()) << '\n';
     if (r.unreadable) return kExitBadInput;
     if (r.failed) return kExitCheckFailed;
     return kExitOk;
@@ -139,7 +142,7 @@ void add_batch_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--model,-m", o->model, std::string("IPM YAML file (default ") + kDefaultModel + ")");
     cmd->add_option("--out-dir,-d", o->out_dir, "Output folder for <hole>.csv and summary.csv/.md")->capture_default_str();
     cmd->add_option("--tolerance,-t", o->tolerances, "Tolerance AXIS=LIMIT, repeatable: h=5cm, h=1:75, n=2cm, tvd=10cm");
-    cmd->add_option("--jobs,-j", o->jobs, "Worker threads (default: all cores)");
+    cmd->add_option("--jobs,-j", o->jobs, "Worker threads (default: all cores)")->check(unsigned_in(0, kMaxJobs));
     cmd->add_option("--sigma", o->sigma, "Scale K of the reported sigmas and semi-axes")->capture_default_str();
     cmd->add_option("--format,-f", o->format, "Per-hole output: csv, or md (csv plus a Markdown table)")->check(CLI::IsMember({"csv", "md", "markdown"}))->capture_default_str();
     cmd->add_option("--input-format", o->input_format, "Override format detection: survey, displacement or a0a180")->check(CLI::IsMember({"survey", "displacement", "a0a180"}));

@@ -1,6 +1,7 @@
 // eou clearance -- the ISCWSA separation rule between a reference well and its offsets
 // (docs/clearance.md). Options -> eou::evaluate_pair per offset -> one table.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/clearance.hpp"
@@ -50,6 +51,11 @@ struct Threshold {
 };
 
 std::string num(double v, int digits = 10) { return io::number_text(v, digits); }
+
+// Hole diameters: 0 (a line) to 10 m, so the radii subtracted from the centre distance stay
+// numbers of the same order as the wells' separations.
+constexpr RealRange kHoleDiameter{0, 10, "m"};
+constexpr double kMaxReferencePoints = 1e7;
 
 // "name: value" lines; '#' comments. Sorted by threshold; one must be named "stop".
 std::vector<Threshold> read_policy(const std::string &path) {
@@ -211,6 +217,7 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
                              "\"" + cli_diameter +
                                  "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
         diameter = *d;
+        check_range(diameter_option, diameter, kHoleDiameter);
         lw.diameter_source = diameter_option;
     } else if (const std::string *v = meta(s, "hole_diameter")) {
         const auto d = parse_diameter(*v);
@@ -219,6 +226,8 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
                              "metadata 'hole_diameter' = \"" + *v +
                                  "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
         diameter = *d;
+        if (const std::string p = range_problem(diameter, kHoleDiameter); !p.empty())
+            throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
         lw.diameter_source = "metadata";
     } else {
         throw InputError(
@@ -252,6 +261,12 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         throw InputError({"--surface-margin", 0, 0, ""}, "must be ≥ 0 (m)");
     if (!(o.step >= 0))
         throw InputError({"--step", 0, 0, ""}, "must be ≥ 0 (m)");
+    // Bounds that keep SF = (D - radii - S_m) / (k sigma_S) finite (--k 1e308 gave inf rows).
+    check_range("--k", o.k, {0, 100, "", true});
+    check_range("--sigma-pa", o.sigma_pa, {0, 1000, "m", true});
+    check_range("--surface-margin", o.surface_margin, {0, 1000, "m"});
+    check_range("--step", o.step, {0, 1e5, "m"});
+    check_range("--sf-cutoff", o.sf_cutoff, {0, 1e6});
     ClearanceOptions co;
     co.k = o.k;
     co.sigma_pa = o.sigma_pa;
@@ -291,13 +306,21 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     // rows of shards 1..N concatenated are the rows of one run over all offsets.
     std::string shard_note;
     if (!o.shard.empty()) {
-        unsigned long si = 0, sn = 0;
-        char slash = 0, extra = 0;
-        std::istringstream ss(o.shard);
-        if (!(ss >> si >> slash >> sn) || slash != '/' || (ss >> extra) || sn == 0 || si == 0 ||
-            si > sn)
+        // Digits only: ">>" into an unsigned read "1/-1" as 1 of 2^64-1 parts (an empty shard,
+        // every offset silently dropped). N is at most 1e6, so (I - 1) * offsets cannot wrap.
+        std::size_t si = 0, sn = 0;
+        const std::size_t slash = o.shard.find('/');
+        auto digits = [](std::string_view t, std::size_t &v) {
+            const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+            return !t.empty() && t[0] != '+' && t[0] != '-' && ec == std::errc() &&
+                   p == t.data() + t.size();
+        };
+        const std::string_view text(o.shard);
+        if (slash == std::string::npos || !digits(text.substr(0, slash), si) ||
+            !digits(text.substr(slash + 1), sn) || sn == 0 || si == 0 || si > sn || sn > 1000000)
             throw InputError({"--shard", 0, 0, ""},
-                             "\"" + o.shard + "\" is not a shard; expected I/N with 1 <= I <= N");
+                             "\"" + o.shard +
+                                 "\" is not a shard; expected I/N with 1 <= I <= N <= 1000000");
         const std::size_t m = offsets.size();
         const std::size_t a = (si - 1) * m / sn, b = si * m / sn;
         shard_note = "shard " + std::to_string(si) + "/" + std::to_string(sn) + ": offsets " +
@@ -318,6 +341,16 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
             throw InputError({path, 0, 0, ""}, "offset is the reference survey itself");
     }
 
+    if (o.step > 0 && ref.well->size() > 1) {
+        // Work bound: --step 1e-300 asked for 1e303 reference points.
+        const double span = ref.well->md(ref.well->size() - 1) - ref.well->md(0);
+        if (span / o.step > kMaxReferencePoints)
+            throw InputError({"--step", 0, 0, ""},
+                             num(o.step) + " m over the reference's " + num(span) +
+                                 " m of MD gives more than " + num(kMaxReferencePoints) +
+                                 " reference points; use a step of at least " +
+                                 num(span / kMaxReferencePoints) + " m");
+    }
     const std::vector<PathPoint> points = reference_points(*ref.well, o.step);
     std::vector<Cov6> ref_cov(points.size());
     std::vector<std::vector<Vec3>> ref_g(points.size());
@@ -479,7 +512,8 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
                   "Evaluate every offset even when a bound proves SF >= --sf-cutoff");
     cmd->add_option("--shard", o->shard,
                     "I/N: only the I-th of N contiguous parts of the offset list (batch jobs)");
-    cmd->add_option("--jobs,-j", o->jobs, "Worker threads over the offsets (default: all cores)");
+    cmd->add_option("--jobs,-j", o->jobs, "Worker threads over the offsets (default: all cores)")
+        ->check(unsigned_in(0, kMaxJobs));
     o->well.add(*cmd);
     add_format_output_options(*cmd, o->format, o->output);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });

@@ -1,5 +1,6 @@
 // eou compare -- models × surveys against position tolerances. Exit 1 when a row fails.
 #include "cli/app.hpp"
+#include "cli/option_range.hpp"
 #include "cli/parallel.hpp"
 #include "cli/program_options.hpp"
 #include "cli/tolerance_options.hpp"
@@ -42,6 +43,7 @@ int execute(const CompareCli& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     std::vector<Tolerance> tol;
     for (const auto& t : o.tolerances) tol.push_back(parse_tolerance(t));
     CompareOptions opt;
@@ -218,7 +220,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--format,-f", o->format, "csv, md or json")->check(CLI::IsMember({"csv", "md", "markdown", "json"}))->capture_default_str();
     cmd->add_option("--output,-o", o->output, "Output file (atomic); - for stdout")->capture_default_str();
     cmd->add_option("--output-unit", o->output_unit, "m, cm, mm or ft")->check(CLI::IsMember({"m", "cm", "mm", "ft"}))->capture_default_str();
-    cmd->add_option("--jobs,-j", o->jobs, "Threads")->capture_default_str();
+    cmd->add_option("--jobs,-j", o->jobs, "Threads")->check(unsigned_in(0, kMaxJobs))->capture_default_str();
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Also rank each gyro model with its drift/random-walk terms replaced by a random "
                     "azimuth term of this 1-sigma (0.25deg) or of an 'eou ekf --result' file");

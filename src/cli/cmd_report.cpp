@@ -2,6 +2,7 @@
 // tolerances and, for several surveys with --diameter, the column-overlap section.
 #include "cli/app.hpp"
 #include "cli/batch_driver.hpp"
+#include "cli/option_range.hpp"
 #include "cli/overlap_io.hpp"
 #include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
@@ -76,6 +77,7 @@ int execute(const ReportCliOptions &o, Context &ctx) {
     }
     if (!(o.sigma > 0) || !std::isfinite(o.sigma))
         throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
 
     ReportInputs in;
     in.sigma = o.sigma;

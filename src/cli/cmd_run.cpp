@@ -3,6 +3,7 @@
 #include "cli/app.hpp"
 #include "cli/follow.hpp"
 #include "cli/program_options.hpp"
+#include "cli/option_range.hpp"
 #include "cli/progress.hpp"
 #include "cli/well_options.hpp"
 
@@ -153,6 +154,7 @@ int execute(const RunOptions& o, Context& ctx) {
     const io::Format format = io::parse_format(o.format);
     const OutputUnit ou = parse_output_unit(o.output_unit);
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
+    check_range("--sigma", o.sigma, kSigmaScale);
     if (o.precision < 1 || o.precision > 17)
         throw Error("--precision " + std::to_string(o.precision) +
                     ": expected 1 to 17 significant digits");

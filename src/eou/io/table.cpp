@@ -178,6 +178,17 @@ void append_line_safe(std::string& out, std::string_view s) {
     }
 }
 
+} // namespace
+
+std::string line_safe(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    append_line_safe(out, s);
+    return out;
+}
+
+namespace {
+
 // RFC 4180: a field holding a comma, a double quote, CR or LF is quoted, quotes doubled.
 void append_csv(std::string& out, std::string_view s) {
     if (s.find_first_of(",\"\n\r") == std::string_view::npos) {
@@ -452,6 +463,14 @@ void TableWriter::flush() {
 }
 
 void write_table(std::ostream& out, const Table& t, Format format) {
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+        for (std::size_t j = 0; j < t.rows[i].size(); ++j)
+            if (const double* v = std::get_if<double>(&t.rows[i][j]); v && !std::isfinite(*v))
+                throw NumericError("non-finite value in column '" +
+                                   (j < t.columns.size() ? t.columns[j] : std::string("?")) +
+                                   "' of row " + std::to_string(i + 1) +
+                                   (t.title.empty() ? std::string() : " of " + t.title) +
+                                   ": an input is outside the range this computation supports");
     TableWriter::Options o;
     o.title = format == Format::Csv ? std::string() : t.title;
     o.significant_digits = t.significant_digits;

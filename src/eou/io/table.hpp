@@ -37,6 +37,7 @@ struct Table {
     int significant_digits = 10;
 };
 
+// Throws NumericError naming the column and row of a NaN/Inf number before anything is written.
 void write_table(std::ostream& out, const Table& table, Format format);
 
 class TableWriter {
@@ -44,9 +45,10 @@ public:
     struct Options {
         std::string title;
         int significant_digits = 10;
-        // Throw NumericError naming the column on a NaN/Inf number (else written as nan/inf in
-        // CSV/Markdown and null in JSON).
-        bool reject_non_finite = false;
+        // Throw NumericError naming the column on a NaN/Inf number: no output carries one
+        // (README "Reliability"). Off only for tables that announce non-finite cells
+        // themselves (written as nan/inf in CSV/Markdown and null in JSON).
+        bool reject_non_finite = true;
         // Output only these columns, in this order (--columns): names of `columns` (case-
         // insensitive) or aliases of `aliases`. Callers still write every cell of a row; the
         // writer keeps the selected ones. Empty: every column. Unknown names throw eou::Error
@@ -93,6 +95,11 @@ private:
     std::size_t field_ = 0, rows_ = 0;
     std::size_t complete_ = 0; // bytes of buf_ that are the header and whole rows
 };
+
+// `s` with control characters (C0 except tab, and DEL) written visibly as \n, \r, \xHH: one
+// line whatever it holds. Every message that echoes user text (file names, keys, names) goes
+// through it, as the table headers do, so a file named "a\nb.yaml" cannot forge a line.
+std::string line_safe(std::string_view s);
 
 // Appends a double with `digits` significant digits (shortest form within that precision).
 // Non-finite values are written as "nan"/"inf" -- callers must have announced them.
