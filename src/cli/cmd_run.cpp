@@ -77,6 +77,7 @@ public:
         head_ = s;
         for (auto* v : {&head_.md, &head_.inc, &head_.azi, &head_.tvd, &head_.time_s}) v->clear();
         head_.line.clear();
+        head_.leg.clear();
     }
     const Survey& header() const override { return head_; }
     std::size_t read(Survey& chunk, std::size_t max) override {
@@ -90,6 +91,9 @@ public:
         take(chunk.azi, s_.azi);
         take(chunk.tvd, s_.tvd);
         take(chunk.time_s, s_.time_s);
+        if (!s_.leg.empty())
+            chunk.leg.insert(chunk.leg.end(), s_.leg.begin() + static_cast<long>(next_),
+                             s_.leg.begin() + static_cast<long>(next_ + n));
         chunk.line.insert(chunk.line.end(), s_.line.begin() + static_cast<long>(next_),
                           s_.line.begin() + static_cast<long>(next_ + n));
         next_ += n;
@@ -239,6 +243,26 @@ int execute(const RunOptions& o, Context& ctx) {
     LoadedTools loaded;
     if (spec.given && !sidetrack) loaded = load_program_tools(spec, depth_factor, ctx);
     if (sidetrack) loaded = sidetrack_header_tools(*side, spec);
+    // A leg column (docs/survey-program.md §3) places the legs: the survey is read whole first.
+    bool by_column = false;
+    for (const auto& l : spec.file.legs) by_column = by_column || !l.to_md_given;
+    std::optional<Survey> whole;
+    if (reader && reader->header().has_leg_column && !spec.given)
+        ctx.warn(survey.source + ": the leg column names survey-program legs; with --model it is "
+                 "not used");
+    if (by_column && !(reader && reader->header().has_leg_column))
+        throw Error("the program has legs without to_md, placed by name by a 'leg' column, but "
+                    "survey " + survey_path + " has no leg column; expected a leg (or tool) "
+                    "column, or to_md on every leg");
+    if (spec.given && !sidetrack && reader && reader->header().has_leg_column) {
+        if (follow)
+            throw Error("--follow: a survey with a leg column is read whole to place the legs; "
+                        "expected to_md on the legs instead of a leg column when following");
+        whole = reader->header();
+        while (reader->read(*whole, std::size_t{1} << 16) > 0) {
+        }
+        set_legs_from_column(loaded.tools, *whole);
+    }
     const WellTools tools = sidetrack ? side->well.tools : spec.given ? loaded.tools : WellTools(*single);
     const ToolModel& model = tools.first_model();
     const std::size_t header_warnings = reader ? reader->warnings().size() : 0;
@@ -246,6 +270,7 @@ int execute(const RunOptions& o, Context& ctx) {
     progress = &bar;
     std::unique_ptr<StationSource> stations;
     if (sidetrack) stations = std::make_unique<MemoryStations>(survey);
+    else if (whole) stations = std::make_unique<MemoryStations>(*whole);
     else if (follow) stations = std::make_unique<FollowedStations>(*reader, *input);
     else stations = std::make_unique<CsvStations>(*source, bar);
     RunSettings rs;

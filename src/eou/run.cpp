@@ -2,6 +2,7 @@
 #include "eou/run.hpp"
 
 #include "eou/error.hpp"
+#include "eou/io/table.hpp"
 #include "eou/leg_runner.hpp"
 #include "eou/well.hpp"
 
@@ -15,7 +16,7 @@ namespace eou {
 namespace {
 
 std::string io_number(double v) {
-    return std::isinf(v) ? std::string("end") : std::to_string(v);
+    return std::isinf(v) ? std::string("end") : io::number_text(v, 10);
 }
 
 constexpr std::size_t kStreamChunk = 1 << 16; // stations read per chunk when streaming
@@ -139,6 +140,7 @@ struct WellRun::Impl {
         for (auto *v : {&chunk.md, &chunk.inc, &chunk.azi, &chunk.tvd, &chunk.time_s})
             v->clear();
         chunk.line.clear();
+        chunk.leg.clear();
         const std::size_t got = source->read(chunk, kStreamChunk);
         if (got > 0) {
             prep.add(chunk, geometry, positions);
@@ -277,6 +279,72 @@ bool WellRun::next(Block &b) {
         r.k_sigma = derive(r.cov, k, m.settings.ellipsoid);
     }
     return true;
+}
+
+void set_legs_from_column(WellTools &tools, const Survey &s) {
+    if (s.leg.size() != s.size())
+        throw InputError({s.source, 0, 0, "leg"}, "the survey has no leg column; expected a 'leg' "
+                                                  "(or 'tool') column naming each station's leg");
+    const std::size_t nl = tools.legs.size();
+    for (std::size_t i = 0; i < nl; ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (tools.legs[i].name == tools.legs[j].name)
+                throw InputError(tools.legs[i].where,
+                                 "legs " + std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                                     " are both named '" + tools.legs[i].name +
+                                     "'; expected unique leg names for the survey's leg column");
+    std::vector<double> last(nl, -1.0), first(nl, -1.0);
+    std::size_t cur = 0;
+    bool started = false;
+    for (std::size_t k = 1; k < s.size(); ++k) {
+        const SourceLocation at{s.source, s.line_of(k), 0, "leg"};
+        std::size_t l = nl;
+        for (std::size_t i = 0; i < nl; ++i)
+            if (tools.legs[i].name == s.leg[k]) {
+                l = i;
+                break;
+            }
+        if (l == nl) {
+            std::string names;
+            for (const ToolLeg &t : tools.legs) names += (names.empty() ? "" : ", ") + t.name;
+            throw InputError(at, "leg '" + s.leg[k] + "' is not a leg of the program; expected one "
+                                 "of: " + names);
+        }
+        if (started && l < cur)
+            throw InputError(at, "leg '" + s.leg[k] + "' appears again below leg '" +
+                                     tools.legs[cur].name +
+                                     "'; expected each leg's stations together, legs in the "
+                                     "program's order down the hole");
+        for (std::size_t i = started ? cur + 1 : 0; i < l; ++i)
+            throw InputError(at, "leg " + std::to_string(i + 1) + " ('" + tools.legs[i].name +
+                                     "') has no station in the leg column; expected every leg "
+                                     "of the program to measure at least one station");
+        if (!started || l != cur) first[l] = s.md[k];
+        cur = l;
+        started = true;
+        last[l] = s.md[k];
+    }
+    if (!started || cur + 1 != nl)
+        throw InputError({s.source, s.line_of(s.size() - 1), 0, "leg"},
+                         "leg " + std::to_string((started ? cur + 1 : 0) + 1) + " ('" +
+                             tools.legs[started ? cur + 1 : 0].name +
+                             "') has no station in the leg column; expected every leg of the "
+                             "program to measure at least one station");
+    for (std::size_t i = 0; i < nl; ++i) {
+        ToolLeg &t = tools.legs[i];
+        const double to = i + 1 == nl ? std::numeric_limits<double>::infinity() : last[i];
+        // A given to_md agrees when it puts the same stations in the leg.
+        const bool agrees = i + 1 == nl ? !(t.to_md < last[i])
+                                        : t.to_md >= last[i] && t.to_md < first[i + 1];
+        if (std::isfinite(t.to_md) && !agrees)
+            throw InputError(t.where, "leg " + std::to_string(i + 1) + " ('" + t.name +
+                                          "') has to_md " + io_number(t.to_md) +
+                                          " m, which does not hold the stations the leg column "
+                                          "gives it (the last at MD " + io_number(last[i]) +
+                                          " m); expected to_md to agree with the leg column, or "
+                                          "no to_md");
+        t.to_md = to;
+    }
 }
 
 WellResult run_well(const WellTools &tools, const Survey &survey, const RunSettings &settings) {

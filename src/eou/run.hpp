@@ -55,6 +55,12 @@ struct WellTools {
     const ToolModel& first_model() const { return *legs.front().model; }
 };
 
+// Sets the legs' to_md from the survey's `leg` column (docs/survey-program.md §3): each value
+// names a leg (ToolLeg::name); a leg's stations must be contiguous and in the legs' order; the
+// tie-on's value is not used. A leg whose to_md was given (finite) must agree with the column.
+// InputError naming the line and column of the first station that breaks a rule.
+void set_legs_from_column(WellTools& tools, const Survey& survey);
+
 struct RunSettings {
     WellParameters cli;                                      // command-line well parameters
     PositionMethod method = PositionMethod::MinimumCurvature;

@@ -46,6 +46,10 @@ struct Survey {
     std::vector<double> tvd;         // m, listed TVD (optional: empty when not given)
     std::vector<double> time_s;      // s, elapsed time at the station (optional)
     std::vector<int> line;           // source line of each station (1-based), for messages
+    // The `leg` (or `tool`) column: the survey-program leg that measured each station, by name
+    // (docs/survey-program.md §3). Empty when the survey has no such column.
+    std::vector<std::string> leg;
+    bool has_leg_column = false;
     AzimuthReference azimuth_reference = AzimuthReference::True;
     WellParameters params;           // from `# key: value` metadata
     std::vector<std::pair<std::string, std::string>> metadata; // every metadata line, in order

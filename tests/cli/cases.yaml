@@ -592,3 +592,25 @@ cases:
     stdin: "md,inc,azi\n0,0,0\n7,0,0\n12,0,0\n29,0,0\n31,0,0\n45,0,0\n"
     exit: 0
     stdout_contains: ["\nmd\n0\n12\n29\n31\n45\n"]
+  - name: run-program-legs-by-column
+    args: [run, --program, tests/data/program/a12-by-column.program.yaml]
+    exit: 0
+    stdout_contains: ["# leg 2 (mwd1): ISCWSA MWD Rev5.11", "stations after MD 900 m to MD 2790 m", "\n900,", "\n2820,"]
+  - name: run-leg-column-unknown-name
+    args: [run, --program, tests/data/program/a12-by-column.program.yaml, --survey, "-"]
+    stdin: "md,inc,azi,leg\n0,0,0,gyro\n30,0,0,gyro\n60,1,10,mwd\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["<stdin>:4: leg 'mwd' is not a leg of the program; expected one of: gyro, mwd1, mwd2"]
+  - name: run-leg-column-out-of-order
+    args: [run, --program, tests/data/program/a12-by-column.program.yaml, --survey, "-"]
+    stdin: "md,inc,azi,leg\n0,0,0,gyro\n30,0,0,gyro\n60,1,10,mwd1\n90,2,10,gyro\n120,3,10,mwd2\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["<stdin>:5: leg 'gyro' appears again below leg 'mwd1'"]
+  - name: run-leg-column-missing
+    args: [run, --program, tests/data/program/a12-by-column.program.yaml, --survey, "-"]
+    stdin: "md,inc,azi\n0,0,0\n30,0,0\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["has no leg column; expected a leg (or tool) column, or to_md on every leg"]

@@ -682,3 +682,26 @@ TEST(SidetrackPair, RelativeCovarianceMatchesAMonteCarloKopBetweenStations) { ch
 TEST(SidetrackPair, SharedRandomSourcesMatchAMonteCarlo) { check_pair_by_monte_carlo(60.0, true); }
 
 } // namespace
+
+namespace {
+
+// The survey's leg column places the legs by name (docs/survey-program.md §3): the same legs as
+// the to_md program give the same rows.
+TEST(SurveyProgramFile, LegColumnGivesTheSameRowsAsToMd) {
+    const auto by_column = eou::test::run_cli({"run", "--program", "tests/data/program/a12-by-column.program.yaml"});
+    const auto by_md = eou::test::run_cli({"run", "--program", "tests/data/program/a12.program.yaml"});
+    ASSERT_EQ(by_column.exit_code, 0) << by_column.err;
+    ASSERT_EQ(by_md.exit_code, 0) << by_md.err;
+    auto rows = [](const std::string &out) {
+        std::string r;
+        std::istringstream in(out);
+        std::string line;
+        while (std::getline(in, line))
+            if (!line.empty() && line[0] != '#') r += line + "\n";
+        return r;
+    };
+    EXPECT_EQ(rows(by_column.out), rows(by_md.out));
+    EXPECT_GT(rows(by_md.out).size(), 10000u);
+}
+
+} // namespace

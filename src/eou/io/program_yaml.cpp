@@ -129,8 +129,10 @@ struct Reader {
                 fail(kv.first, "unknown key '" + where + "." + k + "'; expected model, to_md or name");
         }
         if (!have_model) fail(n, where + ": the model is missing; expected model: FILE");
-        if (!have_to) fail(n, where + ": to_md is missing; expected to_md: MD (inclusive, in the "
-                                  "survey's depth unit) or to_md: end");
+        if (!have_to && l.name.empty())
+            fail(n, where + ": to_md is missing; expected to_md: MD (inclusive, in the survey's "
+                            "depth unit), to_md: end, or a name: that the survey's leg column uses");
+        l.to_md_given = have_to;
         return l;
     }
 
@@ -184,11 +186,12 @@ struct Reader {
 void check_program_legs(const std::vector<ProgramLegSpec>& legs) {
     for (std::size_t i = 0; i < legs.size(); ++i) {
         const ProgramLegSpec& l = legs[i];
+        if (!l.to_md_given) continue; // placed by the survey's leg column
         if (!l.to_md && i + 1 < legs.size())
             throw InputError(l.where, "leg " + std::to_string(i + 1) + " runs to the end of the "
                                       "survey, but leg " + std::to_string(i + 2) +
                                       " follows it; expected 'end' only on the last leg");
-        if (i > 0 && l.to_md && !(*l.to_md > *legs[i - 1].to_md))
+        if (i > 0 && l.to_md && legs[i - 1].to_md_given && !(*l.to_md > *legs[i - 1].to_md))
             throw InputError(l.where, "leg " + std::to_string(i + 1) + " ends at MD " +
                                           number_text(*l.to_md, 10) + ", not below leg " +
                                           std::to_string(i) + " (MD " +

@@ -17,6 +17,7 @@ namespace eou::io {
 struct ProgramLegSpec {
     std::string model;             // path, resolved relative to the program file
     std::optional<double> to_md;   // in the survey's depth unit; unset: to the end
+    bool to_md_given = true;       // false: set by the survey's leg column (by name)
     std::string name;              // may be empty
     SourceLocation where;          // the leg's line in the program, or the --leg option
 };

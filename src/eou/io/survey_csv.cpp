@@ -22,7 +22,7 @@ constexpr std::size_t kMaxErrors = 20;
 
 // SurveyQc: the per-station quantities `eou survey` writes next to md/inc/azi (toolfaces, QC
 // quantities and flags, docs/raw-survey.md §3): known, read past without a warning.
-enum class Col { None, Md, Inc, Azi, Tvd, Time, SurveyQc };
+enum class Col { None, Md, Inc, Azi, Tvd, Time, SurveyQc, Leg };
 
 struct ColumnInfo {
     Col col = Col::None;
@@ -52,6 +52,10 @@ ColumnInfo classify(const std::string& raw) {
     else if (strip("_deg")) {
     } else if (strip("_s")) {
         if (name == "time") info.col = Col::Time;
+        return info;
+    }
+    if (name == "leg" || name == "tool") {
+        info.col = Col::Leg;
         return info;
     }
     if (name == "md" || name == "depth" || name == "measured_depth") info.col = Col::Md;
@@ -288,7 +292,7 @@ struct SurveyCsvReader::Impl {
     bool unit_known = false; // depth unit from the command line, metadata or a column
     std::vector<double> course_sample; // first course lengths read (m), for the feet check
     std::string header_text; // the header line as read, for messages
-    int idx_md = -1, idx_inc = -1, idx_azi = -1, idx_tvd = -1, idx_time = -1;
+    int idx_md = -1, idx_inc = -1, idx_azi = -1, idx_tvd = -1, idx_time = -1, idx_leg = -1;
     double md_factor = 1.0, tvd_factor = 1.0;
     bool have_last = false, done = false;
     double last_md = 0, last_time = 0;
@@ -483,12 +487,16 @@ struct SurveyCsvReader::Impl {
                 case Col::Azi: set(idx_azi, "azimuth"); col_ref = ci.reference; break;
                 case Col::Tvd: set(idx_tvd, "TVD"); tvd_unit_col = ci.unit; break;
                 case Col::Time: set(idx_time, "time"); break;
+                case Col::Leg:
+                    set(idx_leg, "leg");
+                    header.has_leg_column = true;
+                    break;
                 case Col::SurveyQc: break; // eou survey's own columns (docs/raw-survey.md §3)
                 case Col::None:
                     if (eou_command) break; // eou's computed columns: one note below
                     // Named up to kMaxErrors, like the row errors; the rest are counted.
                     if (++unused_columns > kMaxErrors) break;
-                    warnings.push_back(header.source + ":" + std::to_string(lineno) + ": column '" + cname + "' is not used by eou (known columns: md, inc, azi, tvd, time_s)");
+                    warnings.push_back(header.source + ":" + std::to_string(lineno) + ": column '" + cname + "' is not used by eou (known columns: md, inc, azi, tvd, time_s, leg)");
                     break;
                 }
             }
@@ -596,6 +604,16 @@ struct SurveyCsvReader::Impl {
         ok = get(idx_azi, azi) && ok;
         if (idx_tvd >= 0) ok = get(idx_tvd, tvd) && ok;
         if (idx_time >= 0) ok = get(idx_time, time) && ok;
+        std::string leg;
+        if (idx_leg >= 0) {
+            leg = trim(text_of(idx_leg));
+            if (leg.empty()) {
+                error(lineno, column_of(idx_leg), col_names[static_cast<std::size_t>(idx_leg)],
+                      "column '" + col_names[static_cast<std::size_t>(idx_leg)] +
+                          "' is empty; expected the name of the program leg that measured the station");
+                ok = false;
+            }
+        }
         if (!ok) return false;
         if (inc < 0 || inc > 180) {
             error(lineno, column_of(idx_inc), "inc", "inclination = " + text_of(idx_inc) + "; must be in [0, 180] degrees");
@@ -621,6 +639,7 @@ struct SurveyCsvReader::Impl {
         out.azi.push_back(wrap_two_pi(azi * units::kDeg));
         if (idx_tvd >= 0) out.tvd.push_back(tvd * tvd_factor);
         if (idx_time >= 0) out.time_s.push_back(time);
+        if (idx_leg >= 0) out.leg.push_back(std::move(leg));
         out.line.push_back(lineno);
         return true;
     }
