@@ -162,7 +162,7 @@ TEST(SurveyCsv, UnknownColumnWarningsAreCapped) {
     ASSERT_EQ(r.survey.size(), 2u);
     ASSERT_EQ(r.warnings.size(), 21u);
     EXPECT_EQ(r.warnings[0], "wide.csv:1: column 'extra0' is not used by eou (known columns: md, "
-                             "inc, azi, tvd, time_s)");
+                             "inc, azi, tvd, time_s, leg)");
     EXPECT_NE(r.warnings[19].find("'extra19'"), std::string::npos);
     EXPECT_EQ(r.warnings[20], "wide.csv:1: and 9980 more columns not used by eou");
     // Up to the cap every column is named, with no summary line.
