@@ -3,6 +3,7 @@
 #include "cli/app.hpp"
 #include "cli/batch_driver.hpp"
 #include "cli/option_range.hpp"
+#include "cli/program_options.hpp"
 #include "cli/overlap_io.hpp"
 #include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
@@ -32,7 +33,7 @@ namespace eou::cli {
 namespace {
 
 struct ReportCliOptions {
-    std::vector<std::string> models, surveys, tolerances, logs;
+    std::vector<std::string> models, surveys, tolerances, logs, programs;
     std::string input_format;
     std::string output, date, title;
     double sigma = 2.0;
@@ -93,6 +94,9 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         in.tolerances.push_back(parse_tolerance(t));
     in.tolerance_rule.policy = o.policy.parsed_policy();
     in.designs = o.policy.design_references(o.surveys.size(), o.well, ctx.in);
+    io::DepthUnit first_unit = io::DepthUnit::Metre;
+    std::vector<LoadedTools> programs; // the programs' models, alive until the report is written
+    programs.reserve(o.programs.size());
     for (const auto &path : o.models) {
         ReportModel m;
         m.model = io::load_model_file(path);
@@ -112,8 +116,35 @@ int execute(const ReportCliOptions &o, Context &ctx) {
             ctx.warn(w);
         s.survey = std::move(read.survey);
         s.file = path;
+        if (!in.surveys.empty() && !o.programs.empty() && read.depth_unit != first_unit)
+            throw Error("the surveys are in different depth units, but a program's to_md is in "
+                        "the survey's unit; expected one depth unit (use --depth-unit)");
+        if (in.surveys.empty()) first_unit = read.depth_unit;
         in.surveys.push_back(std::move(s));
     }
+    // Survey programs (docs/survey-program.md), each one entry like a model; to_md in the
+    // surveys' depth unit.
+    for (const auto &path : o.programs) {
+        if (in.surveys.empty())
+            throw Error("--program: give the program's survey with --survey (report hashes its inputs)");
+        const ProgramSpec spec = read_program_spec(path, {});
+        if (!spec.file.parent.empty())
+            throw Error("--program " + path + ": a sidetrack program is not reported by this "
+                        "version; run it with eou run --program");
+        programs.push_back(load_program_tools(spec, io::depth_unit_factor(first_unit), ctx));
+        const LoadedTools &lt = programs.back();
+        ReportModel m;
+        m.model = lt.tools.first_model();
+        m.file = path;
+        m.hash = model_hash(m.model);
+        m.program = lt.tools;
+        m.name = lt.program_name;
+        m.leg_files = lt.model_paths;
+        for (const ToolLeg &l : lt.tools.legs) m.leg_hashes.push_back(model_hash(*l.model));
+        in.models.push_back(std::move(m));
+    }
+    if (in.models.empty())
+        throw Error("eou report needs --model FILE or --program FILE (repeatable)");
 
     // --logs: inclinometer logs, folders or globs read as eou batch reads them (the same file
     // discovery, readers and fusion of repeat logs); each hole becomes one survey.
@@ -175,6 +206,9 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         throw Error("give --survey FILE (repeatable) or --logs PATH (inclinometer logs or folders)");
     }
 
+    if (o.surveys.size() >= 2 && !o.overlap.diameter.empty() && o.models.empty())
+        throw Error("the overlap section (--diameter) uses one --model for the columns; give "
+                    "--model FILE");
     if (o.surveys.size() >= 2 && !o.overlap.diameter.empty()) {
         OverlapInputs oi = o.overlap;
         oi.surveys = o.surveys;
@@ -223,8 +257,10 @@ void add_report_command(CLI::App &app, Context &ctx) {
         "report", "Client report: one self-contained HTML file (or Markdown + SVG) with model "
                   "terms, survey summary, station table, error budget, plots, tolerances, overlap");
     cmd->add_option("--model,-m", o->models,
-                    "Model file(s), overlaid in the plots (YAML, JSON, .ipm)")
-        ->required();
+                    "Model file(s), overlaid in the plots (YAML, JSON, .ipm)");
+    cmd->add_option("--program", o->programs,
+                    "Survey program YAML (legs of tools, docs/survey-program.md), overlaid like a "
+                    "model; its legs are shaded on the MD axis of the plots (repeatable)");
     cmd->add_option("--survey,-s", o->surveys, "Survey CSV file(s); several: overlap section");
     cmd->add_option("--logs", o->logs,
                     "Inclinometer logs, folders (recursive) or globs, read as eou batch reads "

@@ -96,6 +96,28 @@ const std::vector<double> &axis_values(const AxisSeries &s, ToleranceAxis a) {
     return s.h;
 }
 
+// The legs of the first survey program among the inputs, as shaded MD ranges (alternating greys).
+std::vector<svg::Band> leg_bands(const ReportInputs &in, double td) {
+    std::vector<svg::Band> bands;
+    for (const ReportModel &m : in.models) {
+        if (!m.program)
+            continue;
+        double from = 0;
+        for (std::size_t l = 0; l < m.program->legs.size(); ++l) {
+            const ToolLeg &leg = m.program->legs[l];
+            svg::Band b;
+            b.x0 = from;
+            b.x1 = std::isinf(leg.to_md) ? td : leg.to_md;
+            b.label = "leg " + std::to_string(l + 1) + " " + leg.model->info.short_name;
+            b.color = l % 2 == 0 ? "#eeeeee" : "#f8f8f8";
+            bands.push_back(b);
+            from = leg.to_md;
+        }
+        break;
+    }
+    return bands;
+}
+
 } // namespace
 
 Report make_report(const ReportInputs &in, ReportFormat format, const std::string &stem) {
@@ -119,8 +141,9 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             rs.propagation.per_term = true;
             rs.propagation.time = in.time;
             rs.source_name = in.surveys[s].file;
-            rs.covariance_name = "the covariance of model " + m.model.info.short_name;
-            Run r = run_well(WellTools(m.model), in.surveys[s].survey, rs);
+            rs.covariance_name = (m.program ? "the covariance of program " : "the covariance of model ") +
+                                 m.label();
+            Run r = run_well(m.program ? *m.program : WellTools(m.model), in.surveys[s].survey, rs);
             for (const auto &w : r.warnings)
                 rep.warnings.push_back(w);
             runs[s].push_back(std::move(r));
@@ -167,7 +190,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                    "worst utilisation", "verdict (" + std::string(policy_name(in.tolerance_rule.policy)) + ")"},
                   rows,
                   std::to_string(in.surveys.size()) + " holes, " + std::to_string(failed) +
-                      " failing; model " + in.models[0].model.info.short_name + "; tolerances " +
+                      " failing; model " + in.models[0].label() + "; tolerances " +
                       (tols.empty() ? std::string("none") : tols) + "; policy: " +
                       policy_description(in.tolerance_rule) +
                       "; offsets from each hole's top station",
@@ -203,8 +226,19 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
     // Inputs (after the site summary, which stays on the first page).
     {
         std::vector<std::vector<std::string>> rows;
-        for (const auto &m : in.models)
-            rows.push_back({"model", m.file, m.model.info.short_name, "model hash " + m.hash});
+        for (const auto &m : in.models) {
+            if (!m.program) {
+                rows.push_back({"model", m.file, m.model.info.short_name, "model hash " + m.hash});
+                continue;
+            }
+            rows.push_back({"program", m.file, m.label() + " (" +
+                                                   std::to_string(m.program->legs.size()) + " legs)",
+                            ""});
+            for (std::size_t l = 0; l < m.program->legs.size(); ++l)
+                rows.push_back({"  leg " + std::to_string(l + 1), m.leg_files[l],
+                                m.program->legs[l].model->info.short_name,
+                                "model hash " + m.leg_hashes[l]});
+        }
         for (const auto &s : in.surveys)
             rows.push_back({"survey", s.file, std::to_string(s.survey.size()) + " stations",
                             "SHA-256 " + s.sha256});
@@ -213,9 +247,40 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
 
     // Models.
     doc.heading(2, "Error models", "models");
+    std::vector<const ToolModel *> shown_models; // each model's terms once
     for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
-        const ToolModel &m = in.models[mi].model;
-        doc.heading(3, "Model " + std::to_string(mi + 1) + ": " + m.info.short_name);
+        const ReportModel &rm = in.models[mi];
+        std::vector<const ToolModel *> these;
+        if (rm.program) {
+            doc.heading(3, "Program " + std::to_string(mi + 1) + ": " + rm.label());
+            std::vector<std::vector<std::string>> legs;
+            double from = 0;
+            for (std::size_t l = 0; l < rm.program->legs.size(); ++l) {
+                const ToolLeg &leg = rm.program->legs[l];
+                const bool end = std::isinf(leg.to_md);
+                legs.push_back({std::to_string(l + 1), leg.name, leg.model->info.short_name,
+                                leg.model->info.id, rm.leg_hashes[l].substr(0, 12),
+                                (l == 0 ? std::string("tie-on") : num(from, 6)) + " – " +
+                                    (end ? std::string("end") : num(leg.to_md, 6))});
+                from = leg.to_md;
+                if (std::find(these.begin(), these.end(), leg.model) == these.end())
+                    these.push_back(leg.model);
+            }
+            doc.table({"leg", "name", "model", "id", "hash", "MD range (m)"}, legs,
+                      "Legs of " + rm.label() +
+                          ": R random per station, S systematic per leg, W and G one error per "
+                          "well (docs/survey-program.md); shaded on the MD axis of the plots",
+                      "text");
+        } else {
+            these.push_back(&rm.model);
+        }
+        for (const ToolModel *mp : these) {
+        if (std::find(shown_models.begin(), shown_models.end(), mp) != shown_models.end())
+            continue;
+        shown_models.push_back(mp);
+        const ToolModel &m = *mp;
+        if (!rm.program) doc.heading(3, "Model " + std::to_string(mi + 1) + ": " + m.info.short_name);
+        else doc.heading(4, "Leg model " + m.info.short_name);
         std::vector<std::string> info;
         if (!m.info.id.empty())
             info.push_back("id: " + m.info.id);
@@ -239,6 +304,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                   rows,
                   "Terms of " + m.info.short_name + " (R random, S systematic, W well, G global)",
                   "text");
+        }
     }
 
     // Surveys and results.
@@ -302,9 +368,10 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             p.y.label = ks + " " + q.name + " (m)";
             p.height = 330;
             p.y.min = 0.0;
+            p.bands = leg_bands(in, sv.md.empty() ? 0.0 : sv.md.back());
             for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
                 svg::Series se;
-                se.label = in.models[mi].model.info.short_name;
+                se.label = in.models[mi].label();
                 se.color = color(mi);
                 se.x = sig[mi].md;
                 se.y = axis_values(sig[mi], q.axis);
@@ -365,7 +432,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                     const std::size_t i = (n - 1) * e / ne;
                     const HorizontalEllipse &he = r.rows[i].k_sigma.horizontal; // K-scaled
                     svg::Series el;
-                    el.label = e == ne ? in.models[mi].model.info.short_name + " ellipses" : "";
+                    el.label = e == ne ? in.models[mi].label() + " ellipses" : "";
                     el.color = color(mi);
                     const double ca = std::cos(he.major_azi), sa = std::sin(he.major_azi);
                     for (int t = 0; t <= 72; ++t) {
@@ -398,7 +465,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                 svg::Series c, lo, hi;
                 c.label = mi == 0 ? "well path" : "";
                 c.color = "#000000";
-                lo.label = in.models[mi].model.info.short_name + " ±" + ks + " (section direction)";
+                lo.label = in.models[mi].label() + " ±" + ks + " (section direction)";
                 lo.color = hi.color = color(mi);
                 lo.dashed = hi.dashed = true;
                 for (const StationRow &row : r.rows) {
@@ -434,7 +501,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                     const std::optional<double> &first = oc.first_exceeded_md;
                     if (first)
                         rep.tolerances_met = false;
-                    trows.push_back({in.models[mi].model.info.short_name, in.tolerances[ti].text,
+                    trows.push_back({in.models[mi].label(), in.tolerances[ti].text,
                                      num(oc.worst, 4), first ? fixed(*first, 2) : "—",
                                      first ? "FAIL" : "PASS"});
                 }
@@ -485,12 +552,12 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             }
             doc.table({"axis", "term", "% of variance", ks + " alone (m)"}, brows,
                       "Top " + std::to_string(top) + " terms per axis, " +
-                          in.models[mi].model.info.short_name);
+                          in.models[mi].label());
         }
 
         // Per-station table (first model).
         if (!in.site) {
-            doc.heading(3, "Station table, " + in.models[0].model.info.short_name + ", " + ks);
+            doc.heading(3, "Station table, " + in.models[0].label() + ", " + ks);
             // Bounded: past kMaxStationRows stations the table lists every step-th station
             // and TD, and says so (the full table is `eou run` on the same inputs).
             const std::size_t rows_n = r0.rows.size();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "eou/model.hpp"
+#include "eou/run.hpp"
 #include "eou/overlap.hpp"
 #include "eou/propagate.hpp"
 #include "eou/survey.hpp"
@@ -23,6 +24,13 @@ struct ReportModel {
     ToolModel model;
     std::string file; // as given
     std::string hash; // model_hash()
+    // A survey program instead of one model (docs/survey-program.md): its legs (the models are
+    // owned by the caller and must outlive the report), the model file and hash of each leg,
+    // and its name. `model` is then the first leg's model.
+    std::optional<WellTools> program;
+    std::vector<std::string> leg_files, leg_hashes;
+    std::string name;
+    const std::string& label() const { return name.empty() ? model.info.short_name : name; }
 };
 
 struct ReportSurvey {

@@ -250,6 +250,17 @@ void write_svg(std::ostream &out, const Plot &p) {
     out << "<defs><clipPath id=\"" << esc(p.clip_id) << "\"><rect x=\"" << fx0 << "\" y=\"" << fy1 << "\" width=\""
         << fx1 - fx0 << "\" height=\"" << fy0 - fy1 << "\"/></clipPath></defs>\n";
     out << "<g clip-path=\"url(#" << esc(p.clip_id) << ")\">\n";
+    for (const Band &b : p.bands) {
+        if (!std::isfinite(b.x0) || !std::isfinite(b.x1) || !drawable(b.x0, sx.log) ||
+            !drawable(b.x1, sx.log))
+            continue;
+        const double a = std::min(sx(b.x0), sx(b.x1)), c = std::max(sx(b.x0), sx(b.x1));
+        out << "<rect x=\"" << num(a) << "\" y=\"" << fy1 << "\" width=\"" << num(c - a)
+            << "\" height=\"" << fy0 - fy1 << "\" fill=\"" << esc(b.color) << "\"/>\n";
+        if (!b.label.empty())
+            out << "<text x=\"" << num(a + 3) << "\" y=\"" << fy1 + 12
+                << "\" font-size=\"10\" fill=\"#555555\">" << esc(b.label) << "</text>\n";
+    }
     for (const Series &s : p.series) {
         const std::string col = esc(s.color);
         const std::vector<std::size_t> shown = drawn_points(s);

@@ -21,6 +21,14 @@ struct Series {
     bool dashed = false;
 };
 
+// A shaded x range behind the data (e.g. the MD range of a survey-program leg), labelled at
+// the top of the frame.
+struct Band {
+    double x0 = 0, x1 = 0;
+    std::string label;
+    std::string color = "#eeeeee";
+};
+
 struct Axis {
     std::string label;
     bool log = false;
@@ -32,6 +40,7 @@ struct Plot {
     std::string title;
     Axis x, y;
     std::vector<Series> series;
+    std::vector<Band> bands; // drawn first, under the series
     int width = 760;
     int height = 520;
     bool equal_aspect = false; // linear axes: same metres per pixel on x and y (plan views)

@@ -614,3 +614,9 @@ cases:
     exit: 2
     stdout_empty: true
     stderr_contains: ["has no leg column; expected a leg (or tool) column, or to_md on every leg"]
+  - name: report-program-legs-shaded
+    args: [report, --program, tests/data/program/a12.program.yaml, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, -t, "h=1%", --policy, capability, --date, D, -o, "{tmp}/r.html"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/r.html"
+        contains: ["<td>program</td><td>tests/data/program/a12.program.yaml</td><td>Well A-12 plan (3 legs)</td>", "Program 2: Well A-12 plan", "Legs of Well A-12 plan: R random per station, S systematic per leg", ">leg 1 GYRO-NS</text>", ">leg 2 ISCWSA MWD Rev5.11</text>", ">leg 3 ISCWSA MWD Rev5.11</text>", "Leg model GYRO-NS"]
