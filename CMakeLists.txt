@@ -24,6 +24,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)   # SHA-256 of model_hash.cpp
 find_package(Boost 1.74 REQUIRED)                           # Boost.Math, header only
+find_package(PROJ REQUIRED CONFIG)                          # grid convergence (grid_convergence.cpp)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -58,6 +59,7 @@ set(EOU_CORE_SOURCES
   src/eou/formula.cpp
   src/eou/fusion.cpp
   src/eou/geomag.cpp
+  src/eou/grid_convergence.cpp
   src/eou/io/atomic_file.cpp
   src/eou/io/binary_log.cpp
   src/eou/io/compass_ipm.cpp
@@ -139,7 +141,7 @@ target_compile_definitions(eou_core PUBLIC EOU_VERSION="${PROJECT_VERSION}")
 # not make its consumers find them.
 target_link_libraries(eou_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp PkgConfig::MUPARSER PkgConfig::NETTLE Threads::Threads
+  PRIVATE yaml-cpp PkgConfig::MUPARSER PkgConfig::NETTLE PROJ::proj Threads::Threads
           $<BUILD_INTERFACE:eou_warnings>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           $<BUILD_INTERFACE:Boost::headers>)
@@ -233,6 +235,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/fusion_test.cpp
     tests/unit/fuzz_regression_test.cpp
     tests/unit/geomag_test.cpp
+    tests/unit/grid_convergence_test.cpp
     tests/unit/gyro_published_test.cpp
     tests/unit/gyro_test.cpp
     tests/unit/inclinometer_test.cpp

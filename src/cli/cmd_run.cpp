@@ -345,6 +345,7 @@ int execute(const RunOptions& o, Context& ctx) {
     else wp += " none";
     header.push_back(wp);
     if (!params.magnetic_source.empty()) header.push_back("magnetic reference: " + params.magnetic_source);
+    if (!params.convergence_source.empty()) header.push_back("grid convergence: " + params.convergence_source);
     header.push_back("frame: NEV, true north, V down; survey azimuths " + std::string(ref) +
                      (azimuth_offset != 0 ? " (true = survey + " + deg_text(azimuth_offset) + " deg)" : ""));
     header.push_back(std::string("method: ") +

@@ -17,6 +17,10 @@ void WellOptions::add(CLI::App& cmd) {
     cmd.add_option("--dip", dip_deg, "Magnetic dip, degrees")->group("Well parameters");
     cmd.add_option("--declination", declination_deg, "Magnetic declination, degrees (east positive)")->group("Well parameters");
     cmd.add_option("--convergence", convergence_deg, "Grid convergence, degrees (east positive)")->group("Well parameters");
+    cmd.add_option("--crs", crs,
+                   "Projected CRS of grid azimuths (EPSG:NNNN or a UTM zone such as 31N): the "
+                   "grid convergence from PROJ at --latitude/--longitude when --convergence is "
+                   "not given")->group("Well parameters");
     cmd.add_option("--vertical-inc-limit", vertical_inc_limit_deg, "Inclination below which a station is vertical (singular), degrees")->group("Well parameters");
     add_magnetic_model_options(cmd, *this);
     cmd.add_option("--depth-unit", depth_unit, "Unit of survey depths: m, ft or usft (default: from the file, else m)")
@@ -61,6 +65,7 @@ WellParameters WellOptions::parameters() const {
     if (dip_deg && (*dip_deg <= -90 || *dip_deg >= 90)) throw Error("--dip must be in (-90, 90) degrees");
     if (vertical_inc_limit_deg && *vertical_inc_limit_deg < 0) throw Error("--vertical-inc-limit must be >= 0");
     apply_magnetic_model_options(*this, p);
+    if (!crs.empty()) p.crs = crs;
     return p;
 }
 

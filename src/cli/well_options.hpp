@@ -22,6 +22,7 @@ struct WellOptions {
     // Magnetic reference from a geomagnetic model (docs/magnetic-reference.md §4).
     std::optional<double> longitude_deg, altitude_m;
     std::string date, magnetic_model;
+    std::string crs; // projected CRS of grid azimuths, for the grid convergence
     bool allow_extrapolation = false;
     // Time base of continuous gyro terms (docs/error-model.md §4.5): s between stations, or m/h running speed.
     std::optional<double> time_per_station_s, running_speed_m_per_h;

@@ -36,6 +36,7 @@ void WellParameters::fill_from(const WellParameters& lower) {
     fill(altitude, lower.altitude);
     fill(survey_year, lower.survey_year);
     if (!magnetic_model) magnetic_model = lower.magnetic_model;
+    if (!crs) crs = lower.crs;
     if (!allow_extrapolation) allow_extrapolation = lower.allow_extrapolation;
 }
 

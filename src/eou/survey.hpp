@@ -30,6 +30,10 @@ struct WellParameters {
     std::optional<std::string> magnetic_model; // e.g. "wmm2025"
     std::optional<bool> allow_extrapolation;  // outside the model's validity interval
     std::string magnetic_source; // how btotal/dip/declination were obtained (resolve_magnetic_reference)
+    // Projected CRS of grid azimuths (EPSG:NNNN or a UTM zone "31N"): the grid convergence is
+    // computed from it, the latitude and the longitude when not given (grid_convergence.hpp).
+    std::optional<std::string> crs;
+    std::string convergence_source; // how the convergence was obtained (empty: given)
 
     // Fills every parameter that is unset here from `lower` (lower precedence).
     void fill_from(const WellParameters& lower);

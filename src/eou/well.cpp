@@ -1,5 +1,7 @@
 #include "eou/well.hpp"
 
+#include "eou/grid_convergence.hpp"
+
 #include "eou/io/table.hpp"
 #include "eou/magnetic_reference.hpp"
 #include "eou/parameter_check.hpp"
@@ -20,6 +22,22 @@ std::string num(double v) { return io::number_text(v, 10); }
 // 30 m and 100 ft survey intervals pass.
 constexpr double kLongCourse = 30.48; // m
 
+// --crs (docs/raw-survey.md §6): the convergence of the projected CRS at the well's latitude
+// and longitude, unless a convergence is given.
+void resolve_grid_convergence(WellParameters& p) {
+    if (p.convergence || !p.crs) return;
+    if (!p.latitude || !p.longitude)
+        throw InputError({"", 0, 0, "crs"},
+                         "crs " + *p.crs + " is given to compute the grid convergence, but the " +
+                             (p.latitude ? "longitude" : "latitude") + " is not; expected " +
+                             "--latitude and --longitude (or '# latitude_deg:' and "
+                             "'# longitude_deg:' in the survey), or --convergence");
+    p.convergence = grid_convergence(*p.crs, *p.latitude, *p.longitude);
+    p.convergence_source = num(*p.convergence / units::kDeg) + " deg from PROJ, " +
+                           crs_code(*p.crs) + " at latitude " + num(*p.latitude / units::kDeg) +
+                           " deg, longitude " + num(*p.longitude / units::kDeg) + " deg";
+}
+
 } // namespace
 
 WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const WellParameters& cli,
@@ -36,6 +54,7 @@ WellPreparer::WellPreparer(const ToolModel& model, const Survey& header, const W
     params_.fill_from(header.params);
     if (program.well) params_.fill_from(*program.well);
     resolve_magnetic_reference(params_); // explicit values win; before the model's defaults
+    resolve_grid_convergence(params_);
     explicit_ = params_;
     params_.fill_from(model.parameters.well);
     azimuth_offset_ = azimuth_offset_to_true(header, params_);

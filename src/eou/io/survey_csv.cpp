@@ -369,6 +369,7 @@ struct SurveyCsvReader::Impl {
         else if (k == "longitude_deg") meta_angle(p.longitude, units::kDeg);
         else if (k == "altitude_m") meta_angle(p.altitude, 1.0);
         else if (k == "magnetic_model") p.magnetic_model = value;
+        else if (k == "crs") p.crs = value;
         else if (k == "survey_date") {
             try {
                 p.survey_year = parse_iso_date(value, "metadata 'survey_date'");
