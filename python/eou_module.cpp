@@ -8,8 +8,14 @@
 // Units as in the CLI (docs/cli.md "eou run"): m, m² (1σ covariance), degrees; K = sigma scales
 // the derived lengths only. Library exceptions map to eou.InputError / ModelError / NumericError.
 // Nothing prints; warnings are returned as lists of strings.
+#include "eou/allan.hpp"
+#include "eou/compare.hpp"
+#include "eou/datasheet.hpp"
 #include "eou/error.hpp"
 #include "eou/io/compass_ipm.hpp"
+#include "eou/io/datasheet_yaml.hpp"
+#include "eou/io/ipm_yaml.hpp"
+#include "eou/io/program_yaml.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "eou/model.hpp"
 #include "eou/model_hash.hpp"
@@ -22,11 +28,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -227,6 +238,118 @@ Survey read_survey(const std::string& path, std::optional<std::string> depth_uni
     return Survey{s, eou::io::depth_unit_name(r.depth_unit), std::move(r.warnings)};
 }
 
+// A survey program (docs/survey-program.md): legs of models over MD ranges. to_md is kept in the
+// survey's depth unit, as in a program file, and converted to m for the survey it runs with (as
+// `eou run --program` does, src/cli/program_options.cpp).
+struct Program {
+    struct Leg {
+        std::shared_ptr<const eou::ToolModel> model;
+        std::optional<double> to_md; // survey depth unit; unset: to the end
+        std::string name;
+        eou::SourceLocation where;
+    };
+    std::string name, file, survey;
+    eou::WellParameters well;
+    eou::TieOn tie_on;
+    std::vector<Leg> legs;
+    std::vector<std::string> warnings;
+};
+
+void check_legs(const Program& p) {
+    std::vector<eou::io::ProgramLegSpec> specs;
+    for (const auto& l : p.legs) specs.push_back({"", l.to_md, l.name, l.where});
+    if (specs.empty()) throw eou::Error("a program needs at least one leg");
+    eou::io::check_program_legs(specs);
+}
+
+Program make_program(const py::sequence& legs, const std::string& name,
+                     std::optional<Array> tie_on_cov) {
+    Program p;
+    p.name = name;
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+        const py::sequence item = legs[i].cast<py::sequence>();
+        if (item.size() < 2 || item.size() > 3)
+            throw eou::Error("legs[" + std::to_string(i) + "]: expected (model, to_md) or "
+                             "(model, to_md, name) with to_md None for the last leg");
+        Program::Leg l;
+        l.model = item[0].cast<const Model&>().model;
+        if (!item[1].is_none()) {
+            l.to_md = item[1].cast<double>();
+            require_finite_param("to_md", l.to_md);
+        }
+        if (item.size() == 3) l.name = item[2].cast<std::string>();
+        l.where = {"legs", 0, 0, "legs[" + std::to_string(i) + "]"};
+        p.legs.push_back(std::move(l));
+    }
+    if (tie_on_cov) {
+        const Array& c = *tie_on_cov;
+        if (c.ndim() != 2 || c.shape(0) != 3 || c.shape(1) != 3)
+            throw eou::Error("tie_on_cov must be a 3x3 array (NEV, 1-sigma, m2)");
+        const double* d = c.data();
+        for (int k = 0; k < 9; ++k)
+            if (!std::isfinite(d[k])) throw eou::Error("tie_on_cov has a non-finite element");
+        p.tie_on.cov = {d[0], d[4], d[8], d[1], d[2], d[5]};
+        p.tie_on.has_cov = true;
+    }
+    check_legs(p);
+    return p;
+}
+
+// read_program_file, then the models of the legs, each file loaded once (as load_program_tools
+// in src/cli/program_options.cpp). Sidetrack programs (a parent:) are not supported here.
+Program read_program(const std::string& path) {
+    const eou::io::ProgramFile f = eou::io::read_program_file(path);
+    if (!f.parent.empty())
+        throw eou::InputError(f.parent_where, "sidetrack programs (parent:) are not supported by "
+                                              "eou.read_program; use `eou run --program`");
+    Program p;
+    p.name = !f.name.empty() ? f.name : f.file;
+    p.file = f.file;
+    p.survey = f.survey;
+    p.well = f.well;
+    p.tie_on = f.tie_on;
+    std::map<std::string, std::shared_ptr<const eou::ToolModel>> by_path;
+    for (const eou::io::ProgramLegSpec& s : f.legs) {
+        auto it = by_path.find(s.model);
+        if (it == by_path.end()) {
+            std::shared_ptr<eou::ToolModel> m;
+            try {
+                m = std::make_shared<eou::ToolModel>(eou::io::load_model_file(s.model));
+            } catch (const eou::InputError& e) {
+                if (e.where().file == s.model && e.where().line == 0)
+                    throw eou::InputError(s.where, "model '" + s.model + "' of this leg: " + e.message());
+                throw;
+            }
+            for (const auto& w : m->load_warnings) p.warnings.push_back(w);
+            it = by_path.emplace(s.model, m).first;
+        }
+        p.legs.push_back({it->second, s.to_md, s.name, s.where});
+    }
+    return p;
+}
+
+double depth_factor(const Survey& s) {
+    const auto du = eou::io::parse_depth_unit(s.depth_unit);
+    return du ? eou::io::depth_unit_factor(*du) : 1.0;
+}
+
+eou::WellTools program_tools(const Program& p, double factor) {
+    eou::WellTools t;
+    t.program = true;
+    t.well = p.well;
+    t.well_source = p.file;
+    t.tie_on = p.tie_on;
+    for (const auto& l : p.legs) {
+        eou::ToolLeg leg;
+        leg.model = l.model.get();
+        leg.to_md = l.to_md ? *l.to_md * factor : std::numeric_limits<double>::infinity();
+        leg.name = l.name;
+        leg.where = l.where;
+        t.legs.push_back(leg);
+    }
+    return t;
+}
+
 // Result of one run: numpy arrays owned by Python (copied out of the engine's blocks).
 struct Result {
     double sigma = 2.0;
@@ -235,6 +358,7 @@ struct Result {
     py::dict timing; // seconds: engine, convert (numpy arrays out)
     py::object md, inc, azi, north, east, tvd, cov, sigma_nev, horiz_major, horiz_minor,
         horiz_major_azi, axes, axes_azi, axes_inc, per_term;
+    py::object leg = py::none(); // programs: leg of each station, 1-based (StationRow::leg + 1)
 };
 
 // Plain C++ buffers filled with the GIL released.
@@ -243,6 +367,7 @@ struct Buffers {
     std::vector<double> md, inc, azi, north, east, tvd, cov, sigma_nev, hmaj, hmin, hazi, axes,
         axes_azi, axes_inc;
     std::vector<std::vector<double>> per_term; // [t][k*9 + i*3 + j]
+    std::vector<std::int64_t> leg;
     std::vector<std::string> terms, warnings;
 };
 
@@ -252,7 +377,7 @@ void put_cov(double* d, const eou::Cov6& c) {
     d[6] = c.nv; d[7] = c.ev; d[8] = c.vv;
 }
 
-void run_engine(const eou::ToolModel& model, const eou::Survey& survey, double sigma, bool per_term,
+void run_engine(const eou::WellTools& tools, const eou::Survey& survey, double sigma, bool per_term,
                 Buffers& b) {
     const std::size_t n = survey.size();
     b.n = n;
@@ -265,8 +390,16 @@ void run_engine(const eou::ToolModel& model, const eou::Survey& survey, double s
     rs.sigma = sigma;
     rs.propagation.per_term = per_term;
     rs.ellipsoid = true;
-    eou::WellRun run(eou::WellTools(model), survey, rs, {});
-    for (const eou::ErrorTerm* t : run.terms()) b.terms.push_back(t->code);
+    eou::WellRun run(tools, survey, rs, {});
+    if (tools.program) b.leg.assign(n, 0);
+    // Term names: the model's codes; for a program with several legs, R and S terms (one source
+    // per leg) as CODE@legN and W and G terms (one per well) as CODE, as in `eou compare --budget`.
+    for (std::size_t t = 0; t < run.terms().size(); ++t) {
+        std::string code = run.terms()[t]->code;
+        if (tools.program && tools.legs.size() > 1 && run.term_leg(t) != eou::WellRun::kWholeWell)
+            code += "@leg" + std::to_string(run.term_leg(t) + 1);
+        b.terms.push_back(std::move(code));
+    }
     if (per_term) b.per_term.assign(b.terms.size(), std::vector<double>(n * 9, 0.0));
     eou::WellRun::Block block;
     std::size_t seen = 0;
@@ -282,6 +415,7 @@ void run_engine(const eou::ToolModel& model, const eou::Survey& survey, double s
             b.north[k] = r.north;
             b.east[k] = r.east;
             b.tvd[k] = r.tvd;
+            if (tools.program) b.leg[k] = static_cast<std::int64_t>(r.leg) + 1;
             put_cov(&b.cov[k * 9], r.cov);
             const eou::StationUncertainty& u = r.k_sigma;
             b.sigma_nev[k * 3 + 0] = u.sigma_n;
@@ -317,13 +451,13 @@ py::array_t<double> move_out(const std::vector<double>& v, std::vector<py::ssize
     return a;
 }
 
-Result run(const Model& model, const Survey& survey, double sigma, bool per_term) {
+Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma, bool per_term) {
     if (!(sigma > 0) || !std::isfinite(sigma)) throw eou::Error("sigma must be a positive number");
     Buffers b;
     const auto t0 = std::chrono::steady_clock::now();
     {
         py::gil_scoped_release release;
-        run_engine(*model.model, *survey.survey, sigma, per_term, b);
+        run_engine(tools, *survey.survey, sigma, per_term, b);
     }
     const auto t1 = std::chrono::steady_clock::now();
     const auto n = static_cast<py::ssize_t>(b.n);
@@ -345,6 +479,11 @@ Result run(const Model& model, const Survey& survey, double sigma, bool per_term
     r.axes = move_out(b.axes, {n, 3});
     r.axes_azi = move_out(b.axes_azi, {n, 3});
     r.axes_inc = move_out(b.axes_inc, {n, 3});
+    if (tools.program) {
+        py::array_t<std::int64_t> leg(n);
+        std::copy(b.leg.begin(), b.leg.end(), leg.mutable_data());
+        r.leg = leg;
+    }
     if (per_term) {
         py::dict d;
         for (std::size_t t = 0; t < b.terms.size(); ++t)
@@ -357,6 +496,14 @@ Result run(const Model& model, const Survey& survey, double sigma, bool per_term
     r.timing["engine_s"] = std::chrono::duration<double>(t1 - t0).count();
     r.timing["convert_s"] = std::chrono::duration<double>(t2 - t1).count();
     return r;
+}
+
+Result run(const Model& model, const Survey& survey, double sigma, bool per_term) {
+    return run_tools(eou::WellTools(*model.model), survey, sigma, per_term);
+}
+
+Result run_program(const Program& program, const Survey& survey, double sigma, bool per_term) {
+    return run_tools(program_tools(program, depth_factor(survey)), survey, sigma, per_term);
 }
 
 // Columns named as in the `eou run` table (src/eou/io/station_table.hpp).
@@ -384,7 +531,206 @@ py::object to_pandas(const Result& r) {
     cols["horiz_major_azi"] = r.horiz_major_azi;
     for (int a = 0; a < 3; ++a)
         cols[py::str("axis_" + std::to_string(a + 1))] = ax[py::make_tuple(py::ellipsis(), a)];
+    if (!r.leg.is_none()) cols["leg"] = r.leg;
     return pd.attr("DataFrame")(cols);
+}
+
+// eou.compare: compare_all (src/eou/compare.hpp) over models and/or programs × surveys. Rows are
+// dicts keyed as the `eou compare` columns (docs/cli.md), best first; a DataFrame when pandas
+// imports.
+py::object compare(const py::sequence& candidates, const py::sequence& surveys_in,
+                   const std::vector<std::string>& tolerances, double sigma,
+                   const std::string& policy, const std::string& metric, bool budget) {
+    if (!(sigma > 0) || !std::isfinite(sigma)) throw eou::Error("sigma must be a positive number");
+    eou::CompareOptions opt;
+    opt.sigma = sigma;
+    if (policy == "as-built") opt.policy = eou::TolerancePolicy::AsBuilt;
+    else if (policy == "capability") opt.policy = eou::TolerancePolicy::Capability;
+    else throw eou::Error("policy = \"" + policy + "\"; expected as-built or capability");
+    if (metric == "semi-major") opt.metric = eou::HorizontalMetric::SemiMajor;
+    else if (metric == "axis") opt.metric = eou::HorizontalMetric::Axis;
+    else throw eou::Error("metric = \"" + metric + "\"; expected semi-major or axis");
+    opt.budget = budget;
+    std::vector<eou::Tolerance> tol;
+    for (const auto& t : tolerances) tol.push_back(eou::parse_tolerance(t));
+    if (tol.empty()) throw eou::Error("no tolerances; expected e.g. [\"h=1%\"]");
+
+    std::vector<Survey> wrapped;
+    std::vector<eou::Survey> surveys;
+    for (const auto& h : surveys_in) {
+        wrapped.push_back(h.cast<Survey>());
+        surveys.push_back(*wrapped.back().survey);
+    }
+    if (surveys.empty()) throw eou::Error("no surveys to compare");
+    std::vector<Model> models;
+    std::vector<Program> programs;
+    std::vector<std::string> labels;
+    std::vector<bool> is_program;
+    for (const auto& h : candidates) {
+        if (py::isinstance<Model>(h)) {
+            models.push_back(h.cast<Model>());
+            labels.push_back(models.back().model->info.short_name);
+            is_program.push_back(false);
+        } else {
+            programs.push_back(h.cast<Program>());
+            labels.push_back(programs.back().name.empty() ? "program" : programs.back().name);
+            is_program.push_back(true);
+        }
+    }
+    if (labels.empty()) throw eou::Error("nothing to compare; expected models or programs");
+    // A program's to_md is in the survey's depth unit: one unit for all surveys (as `eou compare`).
+    double factor = depth_factor(wrapped[0]);
+    if (!programs.empty())
+        for (const auto& w : wrapped)
+            if (w.depth_unit != wrapped[0].depth_unit)
+                throw eou::Error("the surveys are in different depth units (" +
+                                 wrapped[0].depth_unit + ", " + w.depth_unit +
+                                 "), but a program's to_md is in the survey's unit; expected one "
+                                 "unit");
+    std::vector<eou::WellTools> tools;
+    std::size_t mi = 0, pi = 0;
+    for (bool prog : is_program)
+        tools.push_back(prog ? program_tools(programs[pi++], factor) : eou::WellTools(*models[mi++].model));
+    std::vector<eou::CompareRow> rows;
+    {
+        py::gil_scoped_release release;
+        rows = eou::compare_all(tools, labels, surveys, tol, opt);
+    }
+    py::list out;
+    for (const auto& r : rows) {
+        if (!std::isfinite(r.worst))
+            throw eou::NumericError(r.model + " / " + r.survey + ": utilisation is infinite (a "
+                                    "depth-proportional limit of 0 at the tie-on with a non-zero "
+                                    "error)");
+        py::dict d;
+        d["model"] = r.model;
+        d["survey"] = r.survey;
+        d["model_index"] = r.model_index;
+        d["survey_index"] = r.survey_index;
+        d["td"] = r.td;
+        d["n"] = r.n;
+        d["e"] = r.e;
+        d["tvd"] = r.tvd;
+        d["horiz_major"] = r.horiz;
+        d["worst_utilisation"] = r.worst;
+        d["worst_tolerance"] = r.worst_tolerance;
+        d["first_exceeded_md"] = r.first_exceeded_md ? py::object(py::float_(*r.first_exceeded_md))
+                                                     : py::object(py::none());
+        d["verdict"] = r.pass ? "PASS" : "FAIL";
+        d["policy"] = std::string(eou::policy_name(opt.policy));
+        if (budget) d["budget"] = r.budget;
+        d["warnings"] = r.warnings;
+        out.append(d);
+    }
+    try {
+        py::module_ pd = py::module_::import("pandas");
+        return pd.attr("DataFrame")(out);
+    } catch (const py::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+    }
+    return out;
+}
+
+// eou.allan: allan::analyse (src/eou/allan.hpp) on one record, as `eou allan` does per column:
+// rate samples integrated to phase (allan::rate_to_phase), or angle samples used as the phase.
+py::dict allan(const Array& samples, double rate, const std::string& type, const py::object& taus,
+               bool integrated, std::optional<int> alpha, double confidence) {
+    if (samples.ndim() != 1) throw eou::Error("samples must be a one-dimensional array");
+    if (!(rate > 0) || !std::isfinite(rate)) throw eou::Error("rate must be a positive number (Hz)");
+    if (!(confidence > 0 && confidence < 1)) throw eou::Error("confidence must be in (0, 1)");
+    if (alpha && (*alpha < -2 || *alpha > 2)) throw eou::Error("alpha must be in [-2, 2]");
+    const auto e = eou::allan::parse_estimator(type);
+    if (!e) throw eou::Error("type = \"" + type + "\"; expected adev, oadev or mdev");
+    const auto n = static_cast<std::size_t>(samples.shape(0));
+    const double* p = samples.data();
+    for (std::size_t k = 0; k < n; ++k)
+        if (!std::isfinite(p[k]))
+            throw ArrayInputError{k, "samples", "sample " + std::to_string(k) + " = " +
+                                                    std::to_string(p[k]) + " is not a finite number"};
+    const double tau0 = 1.0 / rate;
+    std::vector<double> phase = integrated
+                                    ? std::vector<double>(p, p + n)
+                                    : eou::allan::rate_to_phase(std::span<const double>(p, n), tau0);
+    const auto n_phase = static_cast<std::int64_t>(phase.size());
+    std::vector<std::int64_t> factors;
+    if (py::isinstance<py::str>(taus)) {
+        const auto name = taus.cast<std::string>();
+        if (name == "octave") factors = eou::allan::averaging_factors(eou::allan::TauSet::Octave, n_phase);
+        else if (name == "decade") factors = eou::allan::averaging_factors(eou::allan::TauSet::Decade, n_phase);
+        else if (name == "all") factors = eou::allan::averaging_factors(eou::allan::TauSet::All, n_phase);
+        else throw eou::Error("taus = \"" + name + "\"; expected octave, decade, all or averaging factors");
+    } else {
+        for (const auto& h : taus.cast<py::sequence>()) {
+            const double v = h.cast<double>();
+            const auto m = static_cast<std::int64_t>(v);
+            if (!(v >= 1) || static_cast<double>(m) != v)
+                throw eou::Error("taus: " + std::to_string(v) + " is not an averaging factor (an "
+                                 "integer >= 1)");
+            if (eou::allan::term_count(*e, n_phase, m) < 1)
+                throw eou::Error("taus: averaging factor " + std::to_string(m) + " is too long for " +
+                                 std::string(eou::allan::estimator_name(*e)) + " of " +
+                                 std::to_string(n) + " samples");
+            factors.push_back(m);
+        }
+        std::sort(factors.begin(), factors.end());
+        factors.erase(std::unique(factors.begin(), factors.end()), factors.end());
+    }
+    if (factors.empty())
+        throw eou::Error(std::to_string(n) + " samples are too few for an Allan deviation (need at "
+                         "least 4)");
+    std::vector<eou::allan::Row> rows;
+    {
+        py::gil_scoped_release release;
+        rows = eou::allan::analyse(phase, tau0, *e, factors, alpha, confidence);
+    }
+    const auto k = static_cast<py::ssize_t>(rows.size());
+    py::array_t<std::int64_t> m(k), terms(k), al(k);
+    py::array_t<double> tau(k), dev(k), edf(k), lo(k), hi(k), vlo(k), vhi(k);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (py::ssize_t i = 0; i < k; ++i) {
+        const auto& r = rows[static_cast<std::size_t>(i)];
+        m.mutable_data()[i] = r.point.m;
+        terms.mutable_data()[i] = r.point.terms;
+        al.mutable_data()[i] = r.alpha;
+        tau.mutable_data()[i] = r.point.tau;
+        dev.mutable_data()[i] = r.point.deviation;
+        edf.mutable_data()[i] = r.edf > 0 ? r.edf : nan;
+        lo.mutable_data()[i] = r.edf > 0 ? r.chi2.lo : nan;
+        hi.mutable_data()[i] = r.edf > 0 ? r.chi2.hi : nan;
+        vlo.mutable_data()[i] = r.v30.lo;
+        vhi.mutable_data()[i] = r.v30.hi;
+    }
+    py::dict d;
+    d["m"] = m;
+    d["tau"] = tau;
+    d["deviation"] = dev;
+    d["terms"] = terms;
+    d["alpha"] = al;
+    d["edf"] = edf;
+    d["ci_lo"] = lo;
+    d["ci_hi"] = hi;
+    d["v30_lo"] = vlo;
+    d["v30_hi"] = vhi;
+    return d;
+}
+
+// eou.model_from_datasheet: the model `eou model from-datasheet` writes
+// (src/cli/cmd_model_datasheet.cpp), loaded from the generated IPM YAML in memory.
+Model model_from_datasheet(const std::string& path) {
+    const eou::Datasheet d = eou::io::load_datasheet_yaml_file(path);
+    std::vector<std::string> warnings;
+    const std::string text = eou::datasheet_to_ipm_yaml(d, &warnings);
+    std::shared_ptr<eou::ToolModel> m;
+    try {
+        m = std::make_shared<eou::ToolModel>(eou::io::load_ipm_yaml_string(text, path + " (generated model)"));
+    } catch (const eou::InputError& e) {
+        throw eou::InputError({path, 0, 0, e.where().field},
+                              "the model built from this datasheet does not load: " + e.message() +
+                                  " (line " + std::to_string(e.where().line) +
+                                  " of the generated model)");
+    }
+    for (const auto& w : warnings) m->load_warnings.push_back(w);
+    return Model{m, eou::model_hash(*m)};
 }
 
 PyObject* new_exception(py::module_& m, const char* name, PyObject* base, const char* doc) {
@@ -494,6 +840,9 @@ PYBIND11_MODULE(eou, m) {
         .def_readonly("axes_azi", &Result::axes_azi)
         .def_readonly("axes_inc", &Result::axes_inc)
         .def_readonly("per_term", &Result::per_term)
+        .def_readonly("leg", &Result::leg,
+                      "programs: leg of each station (1-based, int64; the tie-on is in leg 1); "
+                      "None for a single model")
         .def("__len__", [](const Result& r) { return py::len(r.md); })
         .def("to_pandas", &to_pandas,
              "DataFrame with the columns of the `eou run` table (needs pandas).");
@@ -501,4 +850,55 @@ PYBIND11_MODULE(eou, m) {
     m.def("run", &run, py::arg("model"), py::arg("survey"), py::arg("sigma") = 2.0,
           py::arg("per_term") = false,
           "Propagates the model along the survey (the GIL is released while the engine runs).");
+    m.def("run", &run_program, py::arg("program"), py::arg("survey"), py::arg("sigma") = 2.0,
+          py::arg("per_term") = false,
+          "Propagates a survey program along the survey (docs/survey-program.md): result.leg "
+          "holds each station's leg; per_term keys are CODE for W and G terms (one per well) "
+          "and CODE@legN for R and S terms when the program has several legs.");
+
+    py::class_<Program>(m, "Program",
+                        "A survey program (docs/survey-program.md): legs [(model, to_md), ...] or "
+                        "[(model, to_md, name), ...], to_md in the survey's depth unit, None on "
+                        "the last leg for 'to the end'; tie_on_cov a 3x3 1-sigma NEV covariance "
+                        "(m2) of the tie-on, added to every station.")
+        .def(py::init(&make_program), py::arg("legs"), py::kw_only(), py::arg("name") = "",
+             py::arg("tie_on_cov") = py::none())
+        .def_property_readonly("name", [](const Program& p) { return p.name; })
+        .def_property_readonly("file", [](const Program& p) { return p.file; })
+        .def_property_readonly("survey", [](const Program& p) { return p.survey; },
+                               "the program's survey: path (resolved), or '' when not given")
+        .def_property_readonly("warnings", [](const Program& p) { return p.warnings; })
+        .def_property_readonly("legs",
+                               [](const Program& p) {
+                                   py::list out;
+                                   for (const auto& l : p.legs)
+                                       out.append(py::make_tuple(
+                                           Model{l.model, eou::model_hash(*l.model)},
+                                           l.to_md ? py::object(py::float_(*l.to_md)) : py::object(py::none()),
+                                           l.name));
+                                   return out;
+                               })
+        .def("__len__", [](const Program& p) { return p.legs.size(); })
+        .def("__repr__", [](const Program& p) {
+            return "<eou.Program " + p.name + " (" + std::to_string(p.legs.size()) + " legs)>";
+        });
+    m.def("read_program", &read_program, py::arg("path"),
+          "Reads a survey program file (program_format: 1, docs/survey-program.md) and its models.");
+
+    m.def("compare", &compare, py::arg("models"), py::arg("surveys"), py::arg("tolerances"),
+          py::kw_only(), py::arg("sigma") = 2.0, py::arg("policy") = "as-built",
+          py::arg("metric") = "semi-major", py::arg("budget") = false,
+          "Every model or program x survey against tolerances (\"h=1%\", \"tvd=5m\", ...), as "
+          "`eou compare`: rows best first, as dicts with its columns (m, K-sigma) or a pandas "
+          "DataFrame when pandas imports; budget=True adds the top five (term, share) pairs.");
+    m.def("allan", &allan, py::arg("samples"), py::arg("rate"), py::kw_only(),
+          py::arg("type") = "oadev", py::arg("taus") = "octave", py::arg("integrated") = false,
+          py::arg("alpha") = py::none(), py::arg("confidence") = 0.683,
+          "Allan deviation of a record sampled at `rate` Hz, as `eou allan` (NIST SP 1065): "
+          "type adev|oadev|mdev; taus octave|decade|all or a list of averaging factors m "
+          "(tau = m / rate); integrated=True when the samples are angles, not rates. Returns a "
+          "dict of arrays m, tau (s), deviation, terms, alpha, edf, ci_lo, ci_hi (chi-square "
+          "interval at `confidence`; NaN when edf is unknown), v30_lo, v30_hi.");
+    m.def("model_from_datasheet", &model_from_datasheet, py::arg("path"),
+          "The model `eou model from-datasheet` builds from a datasheet YAML (datasheet_format: 1).");
 }
