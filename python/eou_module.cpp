@@ -11,9 +11,11 @@
 #include "eou/allan.hpp"
 #include "eou/compare.hpp"
 #include "eou/datasheet.hpp"
+#include "eou/ekf_sim.hpp"
 #include "eou/error.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/datasheet_yaml.hpp"
+#include "eou/io/ekf_scenario.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/program_yaml.hpp"
 #include "eou/io/survey_csv.hpp"
@@ -714,6 +716,82 @@ py::dict allan(const Array& samples, double rate, const std::string& type, const
     return d;
 }
 
+// A list of dicts, or a DataFrame of them when pandas imports.
+py::object rows_or_frame(const py::list& rows) {
+    try {
+        py::module_ pd = py::module_::import("pandas");
+        return pd.attr("DataFrame")(rows);
+    } catch (const py::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+    }
+    return rows;
+}
+
+// eou.ekf: ekf::simulate (src/eou/ekf_sim.hpp) on a scenario file, one row per node and fusion
+// method with the columns of the `eou ekf` summary (src/cli/cmd_ekf.cpp): angles in degrees,
+// times in s; NaN where the CLI prints an empty cell (no convergence). The work is bounded
+// before it runs, as --max-work does.
+py::object ekf(const std::string& scenario, const std::string& schedule, int runs,
+               std::uint64_t seed, const std::string& fusion, double max_work) {
+    if (runs < 1) throw eou::Error("runs = " + std::to_string(runs) + "; must be >= 1");
+    if (!(max_work > 0)) throw eou::Error("max_work must be a positive number");
+    const eou::ekf::Scenario sc = eou::io::read_ekf_scenario_file(scenario);
+    eou::ekf::RunOptions ro;
+    ro.schedule = eou::ekf::parse_schedule(schedule);
+    ro.runs = runs;
+    ro.seed = seed;
+    if (fusion == "naive") ro.fusions = {eou::ekf::Fusion::Naive};
+    else if (fusion == "ci") ro.fusions = {eou::ekf::Fusion::CovarianceIntersection};
+    else if (fusion == "both")
+        ro.fusions = {eou::ekf::Fusion::Naive, eou::ekf::Fusion::CovarianceIntersection};
+    else throw eou::Error("fusion = \"" + fusion + "\"; expected naive, ci or both");
+    const double steps = eou::ekf::simulation_steps(sc, ro);
+    if (steps > max_work)
+        throw eou::InputError({scenario, 0, 0, "max_work"},
+                              "this simulation takes " + std::to_string(steps) +
+                                  " filter steps (samples per run x runs x nodes), more than "
+                                  "max_work = " + std::to_string(max_work));
+    eou::ekf::SimResult r;
+    {
+        py::gil_scoped_release release;
+        r = eou::ekf::simulate(sc, ro);
+    }
+    py::list out;
+    for (const auto& n : r.nodes) {
+        py::dict d;
+        d["schedule"] = schedule;
+        d["node"] = n.node;
+        d["fusion"] = std::string(eou::ekf::fusion_name(n.fusion));
+        d["runs"] = n.runs;
+        d["scored_samples"] = n.evaluated_samples;
+        d["rms_yaw_deg"] = n.rms_yaw / kDeg;
+        d["rms_yaw_all_deg"] = n.rms_yaw_all / kDeg;
+        d["rms_inclination_deg"] = n.rms_inclination / kDeg;
+        d["rms_azimuth_deg"] = n.rms_azimuth / kDeg;
+        d["azimuth_p05_deg"] = n.azimuth_p05 / kDeg;
+        d["azimuth_p50_deg"] = n.azimuth_p50 / kDeg;
+        d["azimuth_p95_deg"] = n.azimuth_p95 / kDeg;
+        d["yaw_p05_deg"] = n.yaw_p05 / kDeg;
+        d["yaw_p50_deg"] = n.yaw_p50 / kDeg;
+        d["yaw_p95_deg"] = n.yaw_p95 / kDeg;
+        d["predicted_yaw_sigma_deg"] = n.predicted_yaw_sigma / kDeg;
+        d["bias_convergence_p05_s"] = n.convergence_p05;
+        d["bias_convergence_p50_s"] = n.convergence_p50;
+        d["bias_convergence_p95_s"] = n.convergence_p95;
+        d["converged_fraction"] = n.converged_fraction;
+        d["nees"] = n.anees;
+        d["nees_lo95"] = n.anees_lo;
+        d["nees_hi95"] = n.anees_hi;
+        d["nees_in_bounds"] = n.in_bounds_fraction;
+        d["nees_scored"] = n.anees_scored;
+        d["nees_yaw"] = n.anees_yaw;
+        d["nees_yaw_lo95"] = n.anees_yaw_lo;
+        d["nees_yaw_hi95"] = n.anees_yaw_hi;
+        out.append(d);
+    }
+    return rows_or_frame(out);
+}
+
 // eou.model_from_datasheet: the model `eou model from-datasheet` writes
 // (src/cli/cmd_model_datasheet.cpp), loaded from the generated IPM YAML in memory.
 Model model_from_datasheet(const std::string& path) {
@@ -899,6 +977,13 @@ PYBIND11_MODULE(eou, m) {
           "(tau = m / rate); integrated=True when the samples are angles, not rates. Returns a "
           "dict of arrays m, tau (s), deviation, terms, alpha, edf, ci_lo, ci_hi (chi-square "
           "interval at `confidence`; NaN when edf is unknown), v30_lo, v30_hi.");
+    m.def("ekf", &ekf, py::arg("scenario"), py::kw_only(), py::arg("schedule") = "continuous",
+          py::arg("runs") = 100, py::arg("seed") = 1, py::arg("fusion") = "naive",
+          py::arg("max_work") = 2e8,
+          "Monte-Carlo simulation of the on-device EKF (Odei-Lartey 2018 ch. 3-4), as `eou ekf "
+          "--scenario FILE`: schedule continuous | burst:20s/10s | single:0.2Hz | chain:N[,...]; "
+          "fusion naive | ci | both. Rows (one per node and fusion) with the columns of the "
+          "`eou ekf` summary, angles in degrees; a DataFrame when pandas imports.");
     m.def("model_from_datasheet", &model_from_datasheet, py::arg("path"),
           "The model `eou model from-datasheet` builds from a datasheet YAML (datasheet_format: 1).");
 }

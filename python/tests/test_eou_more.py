@@ -312,3 +312,38 @@ def test_model_from_datasheet_rejects_like_cli():
         eou.model_from_datasheet(src)
     assert (e.value.file, e.value.line, e.value.column) == (src, 7, 21)
     assert "gyro.rate_random_walk: not modelled" in str(e.value)
+
+
+# ---- ekf ----------------------------------------------------------------------------------
+
+EKF_SCENARIO = str(ROOT / "tests" / "data" / "ekf" / "good_minimal.yaml")
+
+
+@pytest.mark.parametrize("schedule,fusion,runs,seed", [("continuous", "naive", 5, 3),
+                                                       ("chain:2,burst:20s/10s", "both", 3, 1),
+                                                       ("single:0.2Hz", "naive", 4, 7)])
+def test_ekf_equals_cli(schedule, fusion, runs, seed):
+    got = rows_of(eou.ekf(EKF_SCENARIO, schedule=schedule, fusion=fusion, runs=runs, seed=seed))
+    want = cli("ekf", "--scenario", EKF_SCENARIO, "--schedule", schedule, "--fusion", fusion,
+               "--runs", str(runs), "--seed", str(seed))
+    assert len(got) == len(want) > 0
+    for g, w in zip(got, want):
+        assert list(g) == list(w)
+        for k, printed in w.items():
+            if k in ("schedule", "fusion"):
+                assert g[k] == printed
+            elif printed == "":
+                assert np.isnan(g[k]), k
+            else:
+                assert same_printed(g[k], printed, 6), (k, g[k], printed)
+
+
+def test_ekf_errors():
+    bad = str(ROOT / "tests" / "data" / "ekf" / "unknown_key.yaml")
+    with pytest.raises(eou.InputError) as e:
+        eou.ekf(bad)
+    assert (e.value.file, e.value.line, e.value.column) == (bad, 14, 3)
+    with pytest.raises(eou.InputError):
+        eou.ekf(EKF_SCENARIO, runs=100000000)  # bounded before it runs, as --max-work
+    with pytest.raises(eou.InputError):
+        eou.ekf(EKF_SCENARIO, schedule="sometimes")
