@@ -5,6 +5,10 @@
 // it converts units at the boundary (deg <-> rad, depth unit -> m), checks the arrays it is given
 // the way the survey CSV reader checks rows (docs/cli.md "Survey CSV (input)"), and copies the
 // engine's results out of its reused buffers into numpy arrays that Python owns.
+// The other entry points wrap one library call each, as the CLI command of the same name does:
+// survey programs (io::read_program_file, WellTools legs; docs/survey-program.md), compare_all
+// (src/eou/compare.hpp), allan::analyse (src/eou/allan.hpp, NIST SP 1065), ekf::simulate
+// (src/eou/ekf_sim.hpp) and datasheet_to_ipm_yaml (src/eou/datasheet.hpp, docs/datasheet.md).
 // Units as in the CLI (docs/cli.md "eou run"): m, m² (1σ covariance), degrees; K = sigma scales
 // the derived lengths only. Library exceptions map to eou.InputError / ModelError / NumericError.
 // Nothing prints; warnings are returned as lists of strings.
@@ -537,6 +541,17 @@ py::object to_pandas(const Result& r) {
     return pd.attr("DataFrame")(cols);
 }
 
+// A list of dicts, or a DataFrame of them when pandas imports.
+py::object rows_or_frame(const py::list& rows) {
+    try {
+        py::module_ pd = py::module_::import("pandas");
+        return pd.attr("DataFrame")(rows);
+    } catch (const py::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+    }
+    return rows;
+}
+
 // eou.compare: compare_all (src/eou/compare.hpp) over models and/or programs × surveys. Rows are
 // dicts keyed as the `eou compare` columns (docs/cli.md), best first; a DataFrame when pandas
 // imports.
@@ -624,13 +639,7 @@ py::object compare(const py::sequence& candidates, const py::sequence& surveys_i
         d["warnings"] = r.warnings;
         out.append(d);
     }
-    try {
-        py::module_ pd = py::module_::import("pandas");
-        return pd.attr("DataFrame")(out);
-    } catch (const py::error_already_set& e) {
-        if (!e.matches(PyExc_ImportError)) throw;
-    }
-    return out;
+    return rows_or_frame(out);
 }
 
 // eou.allan: allan::analyse (src/eou/allan.hpp) on one record, as `eou allan` does per column:
@@ -714,17 +723,6 @@ py::dict allan(const Array& samples, double rate, const std::string& type, const
     d["v30_lo"] = vlo;
     d["v30_hi"] = vhi;
     return d;
-}
-
-// A list of dicts, or a DataFrame of them when pandas imports.
-py::object rows_or_frame(const py::list& rows) {
-    try {
-        py::module_ pd = py::module_::import("pandas");
-        return pd.attr("DataFrame")(rows);
-    } catch (const py::error_already_set& e) {
-        if (!e.matches(PyExc_ImportError)) throw;
-    }
-    return rows;
 }
 
 // eou.ekf: ekf::simulate (src/eou/ekf_sim.hpp) on a scenario file, one row per node and fusion
