@@ -347,3 +347,14 @@ def test_ekf_errors():
         eou.ekf(EKF_SCENARIO, runs=100000000)  # bounded before it runs, as --max-work
     with pytest.raises(eou.InputError):
         eou.ekf(EKF_SCENARIO, schedule="sometimes")
+
+
+def test_program_example_script_runs():
+    import sys
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in [os.path.dirname(eou.__file__),
+                                                    env.get("PYTHONPATH", "")] if p)
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "examples" / "program_compare.py")],
+                         check=True, capture_output=True, text=True, cwd=ROOT, env=env).stdout
+    assert "gyro then MWD: 268 stations, legs [1, 2]" in out
+    assert "OADEV at tau = 0.01 s: 0.0100" in out
