@@ -7,6 +7,7 @@
 #include "eou/clearance.hpp"
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
+#include "eou/io/clearance_shards.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "eou/io/table.hpp"
@@ -253,6 +254,11 @@ struct OffsetResult {
 
 int execute(const ClearanceCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
+    // Not CLI11-required: `eou clearance merge` is a subcommand of this command.
+    if (o.reference.empty())
+        throw InputError({"--reference", 0, 0, ""}, "is required (the reference survey CSV)");
+    if (o.offsets.empty())
+        throw InputError({"--offset", 0, 0, ""}, "is required (offset surveys, folders or globs)");
     if (!(o.k > 0))
         throw InputError({"--k", 0, 0, ""}, "must be > 0");
     if (!(o.sigma_pa > 0))
@@ -466,6 +472,38 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     return fail ? kExitCheckFailed : kExitOk;
 }
 
+struct MergeCliOptions {
+    std::vector<std::string> shards;
+    std::string output = "-", format = "csv";
+};
+
+// eou clearance merge: the shards' CSV tables -> the table of one unsharded run.
+int execute_merge(const MergeCliOptions &o, Context &ctx) {
+    const io::Format format = io::parse_format(o.format);
+    std::vector<std::unique_ptr<std::ifstream>> files;
+    std::vector<io::ClearanceShardInput> inputs;
+    bool used_stdin = false;
+    for (const auto &path : o.shards) {
+        if (path == "-") {
+            if (used_stdin)
+                throw InputError({"-", 0, 0, ""}, "stdin given twice as a shard");
+            used_stdin = true;
+            inputs.push_back({"<stdin>", &ctx.in});
+            continue;
+        }
+        auto f = std::make_unique<std::ifstream>(path, std::ios::binary);
+        if (!*f)
+            throw InputError({path, 0, 0, ""}, "cannot open the shard file");
+        inputs.push_back({path, f.get()});
+        files.push_back(std::move(f));
+    }
+    const io::MergedClearance m = io::merge_clearance_shards(inputs);
+    io::AtomicFile file(o.output, ctx.out);
+    io::write_table(file.stream(), m.table, format);
+    file.commit();
+    return m.below_stop ? kExitCheckFailed : kExitOk;
+}
+
 } // namespace
 
 void add_clearance_command(CLI::App &app, Context &ctx) {
@@ -474,10 +512,9 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
         "clearance",
         "Separation factor between a reference well and its offsets (ISCWSA separation rule); "
         "exit 1 if any SF is below the policy's stop threshold");
-    cmd->add_option("--reference", o->reference, "Reference survey CSV (- for stdin)")->required();
+    cmd->add_option("--reference", o->reference, "Reference survey CSV (- for stdin); required");
     cmd->add_option("--offset", o->offsets,
-                    "Offset survey CSV, folder of CSVs or glob (repeatable)")
-        ->required();
+                    "Offset survey CSV, folder of CSVs or glob (repeatable); required");
     cmd->add_option("--model,-m", o->model, "Error model of every well (YAML, ISCWSA JSON, .IPM)");
     cmd->add_option("--reference-model", o->reference_model, "Error model of the reference");
     cmd->add_option("--offset-model", o->offset_model, "Error model of the offsets");
@@ -516,7 +553,19 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
         ->check(unsigned_in(0, kMaxJobs));
     o->well.add(*cmd);
     add_format_output_options(*cmd, o->format, o->output);
-    cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
+    auto m = std::make_shared<MergeCliOptions>();
+    auto *merge = cmd->add_subcommand(
+        "merge", "Combine the CSV outputs of 'eou clearance --shard I/N' (every I of one N) into "
+                 "the table one unsharded run writes; exit 1 if any SF is below the stop "
+                 "threshold");
+    merge->add_option("shards", m->shards, "Shard CSV files (any order; - for stdin once)")
+        ->required();
+    add_format_output_options(*merge, m->format, m->output);
+    merge->callback([m, &ctx] { ctx.action = [m, &ctx] { return execute_merge(*m, ctx); }; });
+    cmd->callback([o, merge, &ctx] {
+        if (!merge->parsed())
+            ctx.action = [o, &ctx] { return execute(*o, ctx); };
+    });
 }
 
 } // namespace eou::cli

@@ -13,6 +13,7 @@
 // Terms with state beyond one interval (continuous gyros, carried terms, section-split or
 // exact random-walk terms) use the definition instead: the survey up to k plus i, propagated.
 #include "eou/clearance.hpp"
+#include "eou/sidetrack.hpp"
 #include "eou/weighting.hpp"
 
 #include "eou/error.hpp"
@@ -804,6 +805,74 @@ ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoin
         pair.beyond_cutoff = true;
     }
     return pair;
+}
+
+std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec3 &slot,
+                                           double radius_a, double radius_b, bool shared,
+                                           const ClearanceOptions &o) {
+    const auto &ra = pair.rows_a();
+    const auto &rb = pair.rows_b();
+    const std::size_t m = pair.last_shared();
+    auto pos = [&](const StationRow &r) {
+        return Vec3{slot[0] + r.north, slot[1] + r.east, slot[2] + r.tvd};
+    };
+    auto dist2 = [&](const Vec3 &p, std::size_t q) {
+        const Vec3 d = sub(pos(rb[q]), p);
+        return dot(d, d);
+    };
+    std::vector<ClearanceRow> rows;
+    if (m >= ra.size() || m >= rb.size())
+        return rows;
+    rows.reserve(ra.size() - m);
+    std::size_t q = m;
+    for (std::size_t pi = m; pi < ra.size(); ++pi) {
+        const StationRow &a = ra[pi];
+        const Vec3 p = pos(a);
+        // Walk from the previous q to the nearest local minimum of the distance.
+        double best = dist2(p, q);
+        for (bool moved = true; moved;) {
+            moved = false;
+            if (q + 1 < rb.size() && dist2(p, q + 1) < best) {
+                best = dist2(p, ++q);
+                moved = true;
+            } else if (q > m && dist2(p, q - 1) < best) {
+                best = dist2(p, --q);
+                moved = true;
+            }
+        }
+        const StationRow &b = rb[q];
+        const Vec3 r = pos(b);
+        ClearanceRow row;
+        row.ref_md = a.md;
+        row.ref_north = p[0];
+        row.ref_east = p[1];
+        row.ref_tvd = p[2];
+        row.offset_md = b.md;
+        row.offset_north = r[0];
+        row.offset_east = r[1];
+        row.offset_tvd = r[2];
+        const Vec3 dr = sub(r, p);
+        row.distance = norm(dr);
+        Vec3 u;
+        if (row.distance > 1e-9) {
+            for (int c = 0; c < 3; ++c)
+                u[c] = dr[c] / row.distance;
+        } else { // as evaluate_pair: the horizontal normal to A's path (north when vertical)
+            u = a.inc > 1e-9 ? Vec3{-std::sin(a.azi), std::cos(a.azi), 0.0} : Vec3{1.0, 0.0, 0.0};
+        }
+        const double hb = std::hypot(dr[0], dr[1]);
+        row.bearing = hb > 1e-9 ? wrap_two_pi(std::atan2(dr[1], dr[0])) : 0.0;
+        const double va = std::max(0.0, quad(a.cov, u));
+        const double vb = std::max(0.0, quad(b.cov, u));
+        row.ref_pcr = std::sqrt(va);
+        row.offset_pcr = std::sqrt(vb);
+        const double s2 = shared ? quad(pair.relative(pi, q), u) : va + vb;
+        row.sigma_s = std::sqrt(std::max(0.0, s2));
+        row.calc_hole = radius_a + radius_b;
+        separation_rule(row, o);
+        rows.push_back(row);
+    }
+    return rows;
 }
 
 } // namespace eou

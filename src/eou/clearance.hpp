@@ -27,6 +27,8 @@
 
 namespace eou {
 
+class SharedWellPair;
+
 using Vec3 = std::array<double, 3>; // N, E, V (m)
 
 enum class ScanMode { ThreeD, Horizontal, NormalPlane };
@@ -180,6 +182,17 @@ ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoin
                             const std::vector<Cov6> &ref_cov,
                             const std::vector<std::vector<Vec3>> &ref_g, const ClearanceWell &off,
                             const ClearanceOptions &o);
+
+// A well and its sidetrack, sharing stations 0..m (SharedWellPair, docs/clearance.md §2.3):
+// one row per station p of well A (the reference) at or below m, against the station q of B
+// at or below m nearest to it (a local search from the previous row's q, so O(stations));
+// stations only, because the pair's relative covariance is known at station pairs. `shared`:
+// σ_S² = uᵀ C_rel(p, q) u (the shared sources removed); otherwise PCR_A² + PCR_B² (the wells
+// as independent). Both wells start at `slot`; R_A, R_B hole radii in m. At the kick-off
+// station itself D = 0 and, shared, σ_S = 0: SF = −(R_A + R_B + S_m)/(k σ_pa), finite.
+std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec3 &slot,
+                                           double radius_a, double radius_b, bool shared,
+                                           const ClearanceOptions &o);
 
 // SF, MASD and separation from D, σ_S and the constants (finite for D = 0).
 void separation_rule(ClearanceRow &row, const ClearanceOptions &o);

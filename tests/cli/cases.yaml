@@ -592,3 +592,23 @@ cases:
     stdin: "md,inc,azi\n0,0,0\n7,0,0\n12,0,0\n29,0,0\n31,0,0\n45,0,0\n"
     exit: 0
     stdout_contains: ["\nmd\n0\n12\n29\n31\n45\n"]
+  - name: help-clearance-merge
+    args: [clearance, merge, --help]
+    exit: 0
+    stdout_contains: ["--shard I/N", "shards", "--format", "--output"]
+  - name: clearance-merge-refuses-a-table-without-shard-line
+    args: [clearance, merge, "-"]
+    stdin: "# eou clearance\noffset,sf,status\nb.csv,2,ok\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["<stdin>: no '# shard I/N: offsets A-B of M' line"]
+  - name: clearance-merge-missing-shard
+    args: [clearance, merge, "-"]
+    stdin: "# shard 1/2: offsets 1-1 of 2\n# policy: stop if SF < 1; ok otherwise; exit 1 if any SF < 1\n# summary: a.csv: min SF 2\noffset,sf,status\na.csv,2,ok\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["missing shard 2/2"]
+  - name: clearance-requires-reference
+    args: [clearance, --offset, x.csv, --model, models/iscwsa-mwd-rev4.yaml]
+    exit: 2
+    stderr_contains: ["--reference", "is required"]

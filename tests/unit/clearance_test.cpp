@@ -6,6 +6,8 @@
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/survey_csv.hpp"
+#include "eou/run.hpp"
+#include "eou/sidetrack.hpp"
 #include "eou/units.hpp"
 #include "eou/well.hpp"
 #include "test_util.hpp"
@@ -15,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -427,6 +430,154 @@ TEST(ClearanceCli, ShardsConcatenateToOneRun) {
     bad.push_back("--shard");
     bad.push_back("4/3");
     EXPECT_EQ(run_cli(bad).exit_code, 2);
+}
+
+// eou clearance merge: the shards' CSV outputs, given in any order, make the bytes of one
+// unsharded run in every format, with its exit status; 8 shards of 6 offsets include empty
+// ones. Shards of different runs, a shard twice or a missing shard are rejected by name.
+TEST(ClearanceCli, MergeOfShardsIsByteIdenticalToOneRun) {
+    const std::string dir = eou::test::temp_dir();
+    const std::vector<std::string> base = {
+        "clearance",
+        "--reference",
+        source_path(kData + "surveys/reference-well.csv"),
+        "--offset",
+        source_path(kData + "surveys/0*-well.csv"),
+        "--model",
+        source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml"),
+        "--policy",
+        dir + "policy.txt"};
+    // A threshold below stop: its rows also make exit 1.
+    eou::test::write_file(dir + "policy.txt", "critical: 0.5\nstop: 1.0\ncaution: 1.5\n");
+    const auto all = run_cli(base);
+    ASSERT_LE(all.exit_code, 1) << all.err;
+    auto shard = [&](const std::string &s, const std::vector<std::string> &extra) {
+        auto args = base;
+        args.insert(args.end(), extra.begin(), extra.end());
+        const std::string path = dir + "shard-" + s.substr(0, s.find('/')) + "-" +
+                                 s.substr(s.find('/') + 1) + (extra.empty() ? "" : "-x") + ".csv";
+        args.insert(args.end(), {"--shard", s, "--output", path});
+        const auto r = run_cli(args);
+        EXPECT_LE(r.exit_code, 1) << r.err;
+        return path;
+    };
+    const std::string s1 = shard("1/3", {}), s2 = shard("2/3", {}), s3 = shard("3/3", {});
+    for (const std::string fmt : {"csv", "md", "json"}) {
+        auto one = base;
+        one.insert(one.end(), {"--format", fmt});
+        const auto expected = run_cli(one);
+        const auto merged = run_cli({"clearance", "merge", s3, s1, s2, "--format", fmt});
+        EXPECT_EQ(merged.exit_code, all.exit_code) << merged.err;
+        EXPECT_EQ(merged.out, expected.out) << fmt;
+    }
+    std::vector<std::string> eight = {"clearance", "merge"};
+    for (int i = 1; i <= 8; ++i)
+        eight.push_back(shard(std::to_string(i) + "/8", {}));
+    const auto merged8 = run_cli(eight);
+    EXPECT_EQ(merged8.exit_code, all.exit_code) << merged8.err;
+    EXPECT_EQ(merged8.out, all.out);
+
+    auto r = run_cli({"clearance", "merge", s1, s3});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("missing shard 2/3"), std::string::npos) << r.err;
+    r = run_cli({"clearance", "merge", s1, s2, s3, s2});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+    const std::string other = shard("2/3", {"--k", "3"});
+    r = run_cli({"clearance", "merge", s1, other, s3});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(other), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("header line differs"), std::string::npos) << r.err;
+    r = run_cli({"clearance", "merge", s1, eight[3], s3});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("parts"), std::string::npos) << r.err;
+    // An unsharded table is not a shard.
+    eou::test::write_file(dir + "all.csv", all.out);
+    r = run_cli({"clearance", "merge", dir + "all.csv"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("all.csv"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("shard"), std::string::npos) << r.err;
+}
+
+// A parent and its sidetrack kicked off at a parent station (docs/clearance.md §2.3). At the
+// KOP the two wells are one point with one error: D = 0, and with the shared sources removed
+// σ_S = 0, so SF = −(R_A + R_B + S_m)/(k σ_pa), finite. Below it, removing the shared sources
+// gives a smaller σ_S and, where the holes are apart, a larger SF than the independent-well
+// rule. The offset station of each row is the nearest one (brute force here).
+TEST(ClearanceSidetrack, SharedSourcesRemovedAtStations) {
+    const ToolModel a = io::load_model_file(source_path("tests/data/program/mc-tool-a.yaml"));
+    const ToolModel b = io::load_model_file(source_path("tests/data/program/mc-tool-b.yaml"));
+    auto tools = [](std::vector<std::pair<const ToolModel *, double>> legs) {
+        WellTools t;
+        t.program = true;
+        for (auto &[m, to] : legs)
+            t.legs.push_back({m, to, "", {}});
+        return t;
+    };
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    Survey parent, own;
+    parent.source = "parent";
+    own.source = "sidetrack";
+    for (int k = 0; k <= 30; ++k) {
+        parent.md.push_back(30.0 * k);
+        parent.inc.push_back((10.0 + 1.6 * k) * kDeg);
+        parent.azi.push_back((20.0 + 2.0 * k) * kDeg);
+    }
+    for (int k = 0; k <= 20; ++k) {
+        own.md.push_back(460.0 + 30.0 * k);
+        own.inc.push_back((50.0 - 0.8 * k) * kDeg);
+        own.azi.push_back((75.0 - 3.0 * k) * kDeg);
+    }
+    const WellTools pt = tools({{&a, 300.0}, {&b, kInf}});
+    const SidetrackWell side = make_sidetrack(parent, pt, 450.0, own, tools({{&a, kInf}}), {});
+    ASSERT_FALSE(side.kop_interpolated);
+    const std::size_t m = side.kop_index;
+    RunSettings rs;
+    const SharedWellPair pair(pt, parent, side.tools, side.survey, m, rs);
+    ClearanceOptions o;
+    const double ra = 0.1, rb = 0.108;
+    const auto shared = shared_pair_rows(pair, {10, 20, 0}, ra, rb, true, o);
+    const auto indep = shared_pair_rows(pair, {10, 20, 0}, ra, rb, false, o);
+    ASSERT_EQ(shared.size(), parent.size() - m);
+    ASSERT_EQ(indep.size(), shared.size());
+
+    EXPECT_DOUBLE_EQ(shared[0].ref_md, 450.0);
+    EXPECT_DOUBLE_EQ(shared[0].offset_md, 450.0);
+    EXPECT_LT(shared[0].distance, 1e-9);
+    EXPECT_LT(shared[0].sigma_s, 1e-6);
+    EXPECT_NEAR(shared[0].sf, -(ra + rb + o.surface_margin) / (o.k * o.sigma_pa), 1e-9);
+    EXPECT_GT(indep[0].sigma_s, 0.01); // the independent rule counts the KOP's error twice
+    EXPECT_TRUE(std::isfinite(indep[0].sf));
+
+    const auto &rows_b = pair.rows_b();
+    std::size_t apart = 0;
+    for (std::size_t i = 1; i < shared.size(); ++i) {
+        const ClearanceRow &s = shared[i];
+        const ClearanceRow &d = indep[i];
+        EXPECT_TRUE(std::isfinite(s.sf) && std::isfinite(d.sf));
+        // Nearest sidetrack station at or below the KOP.
+        double best = std::numeric_limits<double>::infinity();
+        double best_md = 0;
+        for (std::size_t q = m; q < rows_b.size(); ++q) {
+            const double dn = 10 + rows_b[q].north - s.ref_north;
+            const double de = 20 + rows_b[q].east - s.ref_east;
+            const double dv = rows_b[q].tvd - s.ref_tvd;
+            const double dd = std::sqrt(dn * dn + de * de + dv * dv);
+            if (dd < best) {
+                best = dd;
+                best_md = rows_b[q].md;
+            }
+        }
+        EXPECT_DOUBLE_EQ(s.offset_md, best_md) << s.ref_md;
+        EXPECT_NEAR(s.distance, best, 1e-9);
+        EXPECT_DOUBLE_EQ(s.distance, d.distance);
+        EXPECT_LT(s.sigma_s, d.sigma_s) << s.ref_md;
+        if (s.distance > s.calc_hole + o.surface_margin) {
+            ++apart;
+            EXPECT_GT(s.sf, d.sf) << s.ref_md;
+        }
+    }
+    EXPECT_GE(apart, 10u);
 }
 
 std::string write_survey(const std::string &name, const std::string &meta,
