@@ -2,6 +2,7 @@
 // (docs/clearance.md). Options -> eou::evaluate_pair per offset -> one table.
 #include "cli/app.hpp"
 #include "cli/option_range.hpp"
+#include "cli/program_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/clearance.hpp"
@@ -12,6 +13,7 @@
 #include "eou/io/survey_csv.hpp"
 #include "eou/io/table.hpp"
 #include "eou/model_hash.hpp"
+#include "eou/sidetrack.hpp"
 #include "cli/parallel.hpp"
 #include "eou/units.hpp"
 
@@ -39,6 +41,7 @@ struct ClearanceCliOptions {
     std::vector<std::string> offsets;
     std::string model, reference_model, offset_model;
     std::string reference_diameter, offset_diameter;
+    std::string reference_program, offset_program; // a well and its sidetrack
     double k = 3.5, sigma_pa = 0.5, surface_margin = 0.3, step = 0, sf_cutoff = 0;
     std::string scan = "3d", policy, output = "-", format = "csv", shard;
     bool correlated = false, no_prune = false;
@@ -252,12 +255,92 @@ struct OffsetResult {
     std::size_t stations = 0;
 };
 
+// The table: the rule, `rule` (σ combination, covariance), `wells` (models, files), the policy,
+// one summary per offset and the rows. Exit 1 when a minimum SF is below `stop`.
+int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format format,
+                    const std::vector<std::string> &rule, const std::vector<std::string> &wells,
+                    const std::vector<std::string> &offsets,
+                    const std::vector<OffsetResult> &results,
+                    const std::vector<Threshold> &policy, double stop) {
+    io::Table t;
+    t.title = "Clearance (ISCWSA separation rule)";
+    auto &h = t.comments;
+    h.push_back(std::string("eou ") + EOU_VERSION + " clearance");
+    h.push_back(
+        "rule: SF = (D - R_ref - R_off - S_m) / (k * sqrt(sigma_S^2 + sigma_pa^2)); "
+        "MASD = k * sqrt(sigma_S^2 + sigma_pa^2) + R_ref + R_off + S_m; separation = D - MASD "
+        "(ISCWSA Collision Avoidance work group; Sawaryn et al., SPE Drilling & Completion 2019)");
+    h.push_back("parameters: k " + num(o.k) + ", sigma_pa " + num(o.sigma_pa) +
+                " m (1 sigma), S_m " + num(o.surface_margin) + " m, scan " + o.scan +
+                (o.step > 0 ? ", step " + num(o.step) + " m" : ", reference stations only") +
+                (o.sf_cutoff > 0 ? ", rows only for offsets with SF < " + num(o.sf_cutoff) : ""));
+    h.insert(h.end(), rule.begin(), rule.end());
+    h.insert(h.end(), wells.begin(), wells.end());
+    std::string pol = "policy:";
+    for (const auto &p : policy)
+        pol += " " + p.name + " if SF < " + num(p.below) + ";";
+    h.push_back(pol + " ok otherwise; exit 1 if any SF < " + num(stop));
+    h.push_back("units: md, tvd, north, east, cc_distance, ref_pcr, offset_pcr, calc_hole, masd, "
+                "separation in m; horiz_bearing in deg (grid, of the offset point from the "
+                "reference point); sf dimensionless; PCR 1 sigma");
+    bool fail = false;
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+        const auto &r = results[i];
+        std::string s = "summary: " + offsets[i] + ": ";
+        if (r.pair.beyond_cutoff) {
+            s += "SF >= " + num(o.sf_cutoff) + " everywhere (no rows)";
+        } else if (r.pair.rows.empty()) {
+            s += "no offset point in any scan plane";
+        } else {
+            const auto &m = r.pair.rows[r.pair.min_row];
+            const std::string st = status_of(m.sf, policy);
+            fail = fail || m.sf < stop;
+            s += "min SF " + num(m.sf, 6) + " at ref MD " + num(m.ref_md, 8) + " m, offset MD " +
+                 num(m.offset_md, 8) + " m: " + st;
+        }
+        s += "; hole radius " + num(r.radius, 6) + " m";
+        if (r.pair.no_point > 0)
+            s += "; " + std::to_string(r.pair.no_point) +
+                 " reference points without an offset point in their scan plane";
+        h.push_back(s);
+    }
+    t.columns = {"offset",      "ref_md",     "ref_tvd",      "ref_north",   "ref_east",
+                 "offset_md",   "offset_tvd", "offset_north", "offset_east", "horiz_bearing",
+                 "cc_distance", "ref_pcr",    "offset_pcr",   "calc_hole",   "sf",
+                 "masd",        "separation", "status"};
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+        for (const auto &r : results[i].pair.rows) {
+            t.rows.push_back({offsets[i], r.ref_md, r.ref_tvd, r.ref_north, r.ref_east, r.offset_md,
+                              r.offset_tvd, r.offset_north, r.offset_east, r.bearing / units::kDeg,
+                              r.distance, r.ref_pcr, r.offset_pcr, r.calc_hole, r.sf, r.masd,
+                              r.separation, status_of(r.sf, policy)});
+        }
+    }
+    io::AtomicFile file(o.output, ctx.out);
+    io::write_table(file.stream(), t, format);
+    file.commit();
+    return fail ? kExitCheckFailed : kExitOk;
+}
+
+int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format format,
+                      const ClearanceOptions &co, const std::vector<Threshold> &policy,
+                      double stop);
+
 int execute(const ClearanceCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
+    const bool programs = !o.reference_program.empty() || !o.offset_program.empty();
+    if (programs && (!o.reference.empty() || !o.offsets.empty()))
+        throw InputError({"--reference-program", 0, 0, ""},
+                         "give either --reference/--offset surveys or --reference-program and "
+                         "--offset-program (a well and its sidetrack), not both");
+    if (programs && (o.reference_program.empty() || o.offset_program.empty()))
+        throw InputError({o.reference_program.empty() ? "--reference-program" : "--offset-program",
+                          0, 0, ""},
+                         "is required with the other (a well and its sidetrack)");
     // Not CLI11-required: `eou clearance merge` is a subcommand of this command.
-    if (o.reference.empty())
+    if (o.reference.empty() && !programs)
         throw InputError({"--reference", 0, 0, ""}, "is required (the reference survey CSV)");
-    if (o.offsets.empty())
+    if (o.offsets.empty() && !programs)
         throw InputError({"--offset", 0, 0, ""}, "is required (offset surveys, folders or globs)");
     if (!(o.k > 0))
         throw InputError({"--k", 0, 0, ""}, "must be > 0");
@@ -289,6 +372,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     for (const auto &t : policy)
         if (t.name == "stop")
             stop = t.below;
+    if (programs)
+        return execute_sidetrack(o, ctx, format, co, policy, stop);
 
     const std::string ref_model_path = o.reference_model.empty() ? o.model : o.reference_model;
     const std::string off_model_path = o.offset_model.empty() ? o.model : o.offset_model;
@@ -401,75 +486,131 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         for (const auto &w : r.warnings)
             ctx.warn(w);
 
-    io::Table t;
-    t.title = "Clearance (ISCWSA separation rule)";
-    auto &h = t.comments;
-    h.push_back(std::string("eou ") + EOU_VERSION + " clearance");
-    h.push_back(
-        "rule: SF = (D - R_ref - R_off - S_m) / (k * sqrt(sigma_S^2 + sigma_pa^2)); "
-        "MASD = k * sqrt(sigma_S^2 + sigma_pa^2) + R_ref + R_off + S_m; separation = D - MASD "
-        "(ISCWSA Collision Avoidance work group; Sawaryn et al., SPE Drilling & Completion 2019)");
-    h.push_back("parameters: k " + num(o.k) + ", sigma_pa " + num(o.sigma_pa) +
-                " m (1 sigma), S_m " + num(o.surface_margin) + " m, scan " + o.scan +
-                (o.step > 0 ? ", step " + num(o.step) + " m" : ", reference stations only") +
-                (o.sf_cutoff > 0 ? ", rows only for offsets with SF < " + num(o.sf_cutoff) : ""));
-    h.push_back(o.correlated
-                    ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
-                      "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
-                    : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2");
-    h.push_back("covariance: 1 sigma NEV; offset covariance at the closest point as if it "
-                "were a station inserted there; offset path by minimum curvature");
-    h.push_back("reference: " + o.reference + ", model " + ref_model.info.short_name + " (" +
-                ref_model_path + ", sha256 " + model_hash(ref_model) + "), hole radius " +
-                num(ref.well->hole_radius(), 6) + " m");
+    std::vector<std::string> rule = {
+        o.correlated
+            ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
+              "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
+            : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
+        "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
+        "were a station inserted there; offset path by minimum curvature"};
+    std::vector<std::string> wells = {"reference: " + o.reference + ", model " +
+                                      ref_model.info.short_name + " (" + ref_model_path +
+                                      ", sha256 " + model_hash(ref_model) + "), hole radius " +
+                                      num(ref.well->hole_radius(), 6) + " m"};
     if (!shard_note.empty())
-        h.push_back(shard_note);
-    h.push_back("offset model: " + off_model->info.short_name + " (" + off_model_path +
-                ", sha256 " + model_hash(*off_model) + ")");
-    std::string pol = "policy:";
-    for (const auto &p : policy)
-        pol += " " + p.name + " if SF < " + num(p.below) + ";";
-    h.push_back(pol + " ok otherwise; exit 1 if any SF < " + num(stop));
-    h.push_back("units: md, tvd, north, east, cc_distance, ref_pcr, offset_pcr, calc_hole, masd, "
-                "separation in m; horiz_bearing in deg (grid, of the offset point from the "
-                "reference point); sf dimensionless; PCR 1 sigma");
-    bool fail = false;
-    for (std::size_t i = 0; i < offsets.size(); ++i) {
-        const auto &r = results[i];
-        std::string s = "summary: " + offsets[i] + ": ";
-        if (r.pair.beyond_cutoff) {
-            s += "SF >= " + num(o.sf_cutoff) + " everywhere (no rows)";
-        } else if (r.pair.rows.empty()) {
-            s += "no offset point in any scan plane";
-        } else {
-            const auto &m = r.pair.rows[r.pair.min_row];
-            const std::string st = status_of(m.sf, policy);
-            fail = fail || m.sf < stop;
-            s += "min SF " + num(m.sf, 6) + " at ref MD " + num(m.ref_md, 8) + " m, offset MD " +
-                 num(m.offset_md, 8) + " m: " + st;
-        }
-        s += "; hole radius " + num(r.radius, 6) + " m";
-        if (r.pair.no_point > 0)
-            s += "; " + std::to_string(r.pair.no_point) +
-                 " reference points without an offset point in their scan plane";
-        h.push_back(s);
+        wells.push_back(shard_note);
+    wells.push_back("offset model: " + off_model->info.short_name + " (" + off_model_path +
+                    ", sha256 " + model_hash(*off_model) + ")");
+    return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
+}
+
+// The diameter of a well: the CLI option, else the survey's hole_diameter metadata.
+double hole_diameter(const Survey &s, const std::string &path, const std::string &cli_diameter,
+                     const char *option) {
+    if (!cli_diameter.empty()) {
+        const auto d = parse_diameter(cli_diameter);
+        if (!d)
+            throw InputError({option, 0, 0, ""},
+                             "\"" + cli_diameter +
+                                 "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
+        check_range(option, *d, kHoleDiameter);
+        return *d;
     }
-    t.columns = {"offset",      "ref_md",     "ref_tvd",      "ref_north",   "ref_east",
-                 "offset_md",   "offset_tvd", "offset_north", "offset_east", "horiz_bearing",
-                 "cc_distance", "ref_pcr",    "offset_pcr",   "calc_hole",   "sf",
-                 "masd",        "separation", "status"};
-    for (std::size_t i = 0; i < offsets.size(); ++i) {
-        for (const auto &r : results[i].pair.rows) {
-            t.rows.push_back({offsets[i], r.ref_md, r.ref_tvd, r.ref_north, r.ref_east, r.offset_md,
-                              r.offset_tvd, r.offset_north, r.offset_east, r.bearing / units::kDeg,
-                              r.distance, r.ref_pcr, r.offset_pcr, r.calc_hole, r.sf, r.masd,
-                              r.separation, status_of(r.sf, policy)});
-        }
-    }
-    io::AtomicFile file(o.output, ctx.out);
-    io::write_table(file.stream(), t, format);
-    file.commit();
-    return fail ? kExitCheckFailed : kExitOk;
+    const std::string *v = meta(s, "hole_diameter");
+    if (!v)
+        throw InputError({path, 0, 0, "hole_diameter"},
+                         std::string("no hole diameter: expected metadata '# hole_diameter: "
+                                     "8.5in' or ") +
+                             option);
+    const auto d = parse_diameter(*v);
+    if (!d)
+        throw InputError({path, 0, 0, "hole_diameter"},
+                         "metadata 'hole_diameter' = \"" + *v +
+                             "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
+    if (const std::string p = range_problem(*d, kHoleDiameter); !p.empty())
+        throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
+    return *d;
+}
+
+// A well (reference program) and its sidetrack (offset program, parent: the reference):
+// stations only, with SharedWellPair's relative covariance under --correlated
+// (docs/clearance.md §2.3).
+int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format format,
+                      const ClearanceOptions &co, const std::vector<Threshold> &policy,
+                      double stop) {
+    if (!o.model.empty() || !o.reference_model.empty() || !o.offset_model.empty())
+        throw InputError({"--model", 0, 0, ""},
+                         "the programs name their models; expected no --model with "
+                         "--reference-program");
+    if (!o.shard.empty() || o.step > 0 || o.scan != "3d" || o.sf_cutoff > 0)
+        throw InputError({"--reference-program", 0, 0, ""},
+                         "a well and its sidetrack are evaluated at stations in 3-D only; "
+                         "expected no --shard, --step, --scan or --sf-cutoff");
+    const ProgramSpec ref_spec = read_program_spec(o.reference_program, {});
+    const ProgramSpec off_spec = read_program_spec(o.offset_program, {});
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (off_spec.file.parent.empty() ||
+        !fs::equivalent(off_spec.file.parent, o.reference_program, ec))
+        throw InputError({o.offset_program, 0, 0, "parent"},
+                         "not a sidetrack of the reference program " + o.reference_program +
+                             "; expected 'parent:' naming it");
+    if (!ref_spec.file.parent.empty())
+        throw InputError({o.reference_program, 0, 0, "parent"},
+                         "the reference is itself a sidetrack; expected the well the offset "
+                         "kicks off from to start at its own tie-on");
+    for (const ProgramSpec *p : {&ref_spec, &off_spec})
+        if (p->file.survey.empty())
+            throw InputError({p->file.file, 0, 0, "survey"},
+                             "no survey: key; expected the program to name its survey");
+    const io::SurveyReadOptions ro = o.well.read_options();
+    // The offset with its parent: the parent's tools (owners[1]) are the ones the sidetrack's
+    // upper legs point to, as SharedWellPair requires.
+    const LoadedSidetrack off = load_sidetrack(off_spec, off_spec.file.survey, ro, ctx);
+    io::SurveyReadResult ref_read = io::read_survey_csv_file(ref_spec.file.survey, ctx.in, ro);
+    const Survey &ref_survey = ref_read.survey;
+    const WellTools &ref_tools = off.owners.at(1).tools;
+    const Vec3 slot{meta_number(ref_survey, "slot_north_m", true),
+                    meta_number(ref_survey, "slot_east_m", true),
+                    meta_number(ref_survey, "slot_tvd_m", false)};
+    const double ref_d =
+        hole_diameter(ref_survey, ref_spec.file.survey, o.reference_diameter, "--reference-diameter");
+    const double off_d = hole_diameter(off.well.survey, off_spec.file.survey, o.offset_diameter,
+                                       "--offset-diameter");
+    const std::size_t m =
+        off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
+    if (m < 1)
+        throw InputError(off_spec.file.kop_where,
+                         "the kick-off is above the parent's first station below its tie-on; "
+                         "expected a KOP at or below it");
+    RunSettings rs;
+    rs.cli = o.well.parameters();
+    rs.propagation.time = o.well.time_base();
+    const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
+    std::vector<OffsetResult> results(1);
+    OffsetResult &r = results[0];
+    r.pair.rows = shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d, o.correlated, co);
+    r.radius = 0.5 * off_d;
+    for (std::size_t i = 0; i < r.pair.rows.size(); ++i)
+        if (r.pair.rows[i].sf < r.pair.rows[r.pair.min_row].sf)
+            r.pair.min_row = i;
+    const std::vector<std::string> rule = {
+        o.correlated ? "sigma combination: shared sources removed, sigma_S^2 = u' C_rel u, C_rel = "
+                       "C_ref + C_off - (X + X'), X = sum over the sources the well and its "
+                       "sidetrack share (tie-on, W, G, S of the shared tool runs, random errors of "
+                       "the shared stations) of v_ref v_off'"
+                     : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2 "
+                       "(the sources shared above the kick-off counted twice)",
+        "covariance: 1 sigma NEV; a well and its sidetrack: reference stations at and below the "
+        "last shared station against the nearest offset station (stations only)"};
+    const std::vector<std::string> wells = {
+        "reference: " + o.reference_program + " (survey " + ref_spec.file.survey +
+            "), hole radius " + num(0.5 * ref_d, 6) + " m",
+        "offset: " + o.offset_program + ", sidetrack of the reference at MD " +
+            num(off.well.survey.md[off.well.kop_index], 8) + " m; last shared station MD " +
+            num(ref_survey.md[m], 8) + " m"};
+    return write_clearance(o, ctx, format, rule, wells, {o.offset_program}, results, policy,
+                           stop);
 }
 
 struct MergeCliOptions {
@@ -517,6 +658,10 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
                     "Offset survey CSV, folder of CSVs or glob (repeatable); required");
     cmd->add_option("--model,-m", o->model, "Error model of every well (YAML, ISCWSA JSON, .IPM)");
     cmd->add_option("--reference-model", o->reference_model, "Error model of the reference");
+    cmd->add_option("--reference-program", o->reference_program,
+                    "A well's survey program (YAML with survey:); with --offset-program");
+    cmd->add_option("--offset-program", o->offset_program,
+                    "Its sidetrack's program (parent: the reference program)");
     cmd->add_option("--offset-model", o->offset_model, "Error model of the offsets");
     cmd->add_option(
         "--reference-diameter", o->reference_diameter,

@@ -580,6 +580,49 @@ TEST(ClearanceSidetrack, SharedSourcesRemovedAtStations) {
     EXPECT_GE(apart, 10u);
 }
 
+// The same through the CLI (--reference-program, --offset-program): a well and its sidetrack
+// kicked off at a parent station (tests/data/clearance/sidetrack/README.md).
+TEST(ClearanceSidetrack, ThroughTheCli) {
+    const std::string dir = source_path(kData + "sidetrack/");
+    const std::vector<std::string> base = {"clearance", "--reference-program",
+                                           dir + "parent.program.yaml", "--offset-program",
+                                           dir + "st1.program.yaml"};
+    auto correlated_args = base;
+    correlated_args.push_back("--correlated");
+    const auto corr = run_cli(correlated_args);
+    const auto indep = run_cli(base);
+    // SF < 1 at the kick-off: exit 1.
+    ASSERT_EQ(corr.exit_code, 1) << corr.err;
+    ASSERT_EQ(indep.exit_code, 1) << indep.err;
+    EXPECT_NE(corr.out.find("sigma combination: shared sources removed"), std::string::npos);
+    const CsvTable c = parse_csv_text(corr.out);
+    const CsvTable d = parse_csv_text(indep.out);
+    ASSERT_GT(c.rows.size(), 20u);
+    ASSERT_EQ(c.rows.size(), d.rows.size());
+    EXPECT_DOUBLE_EQ(cell(c, 0, "ref_md"), 2010.0);
+    EXPECT_DOUBLE_EQ(cell(c, 0, "cc_distance"), 0.0);
+    const double hole = (12.25 + 8.5) * 0.0254 / 2;
+    EXPECT_NEAR(cell(c, 0, "calc_hole"), hole, 1e-9);
+    EXPECT_NEAR(cell(c, 0, "sf"), -(hole + 0.3) / (3.5 * 0.5), 1e-9);
+    EXPECT_LT(cell(d, 0, "sf"), 0.0);
+    EXPECT_GT(cell(d, 0, "sf"), cell(c, 0, "sf")); // larger spread, so closer to 0
+    std::size_t apart = 0;
+    for (std::size_t i = 1; i < c.rows.size(); ++i) {
+        EXPECT_DOUBLE_EQ(cell(c, i, "cc_distance"), cell(d, i, "cc_distance"));
+        if (cell(c, i, "cc_distance") > hole + 0.3) {
+            ++apart;
+            EXPECT_GT(cell(c, i, "sf"), cell(d, i, "sf")) << cell(c, i, "ref_md");
+        }
+    }
+    EXPECT_GT(apart, 20u);
+    // The offset must be a sidetrack of the reference.
+    const auto r = run_cli({"clearance", "--reference-program", dir + "st1.program.yaml",
+                            "--offset-program", dir + "parent.program.yaml"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("parent.program.yaml"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not a sidetrack"), std::string::npos) << r.err;
+}
+
 std::string write_survey(const std::string &name, const std::string &meta,
                          const std::string &rows) {
     const std::string path = eou::test::scratch_dir() + name;
