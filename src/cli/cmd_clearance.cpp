@@ -5,6 +5,7 @@
 #include "cli/program_options.hpp"
 #include "cli/well_options.hpp"
 
+#include "cli/parallel.hpp"
 #include "eou/clearance.hpp"
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
@@ -14,7 +15,6 @@
 #include "eou/io/table.hpp"
 #include "eou/model_hash.hpp"
 #include "eou/sidetrack.hpp"
-#include "cli/parallel.hpp"
 #include "eou/units.hpp"
 
 #include <algorithm>
@@ -54,7 +54,9 @@ struct Threshold {
     double below = 0;
 };
 
-std::string num(double v, int digits = 10) { return io::number_text(v, digits); }
+std::string num(double v, int digits = 10) {
+    return io::number_text(v, digits);
+}
 
 // Hole diameters: 0 (a line) to 10 m, so the radii subtracted from the centre distance stay
 // numbers of the same order as the wells' separations.
@@ -260,8 +262,8 @@ struct OffsetResult {
 int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format format,
                     const std::vector<std::string> &rule, const std::vector<std::string> &wells,
                     const std::vector<std::string> &offsets,
-                    const std::vector<OffsetResult> &results,
-                    const std::vector<Threshold> &policy, double stop) {
+                    const std::vector<OffsetResult> &results, const std::vector<Threshold> &policy,
+                    double stop) {
     io::Table t;
     t.title = "Clearance (ISCWSA separation rule)";
     auto &h = t.comments;
@@ -334,9 +336,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                          "give either --reference/--offset surveys or --reference-program and "
                          "--offset-program (a well and its sidetrack), not both");
     if (programs && (o.reference_program.empty() || o.offset_program.empty()))
-        throw InputError({o.reference_program.empty() ? "--reference-program" : "--offset-program",
-                          0, 0, ""},
-                         "is required with the other (a well and its sidetrack)");
+        throw InputError(
+            {o.reference_program.empty() ? "--reference-program" : "--offset-program", 0, 0, ""},
+            "is required with the other (a well and its sidetrack)");
     // Not CLI11-required: `eou clearance merge` is a subcommand of this command.
     if (o.reference.empty() && !programs)
         throw InputError({"--reference", 0, 0, ""}, "is required (the reference survey CSV)");
@@ -487,10 +489,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
             ctx.warn(w);
 
     std::vector<std::string> rule = {
-        o.correlated
-            ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
-              "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
-            : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
+        o.correlated ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
+                       "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
+                     : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
         "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
         "were a station inserted there; offset path by minimum curvature"};
     std::vector<std::string> wells = {"reference: " + o.reference + ", model " +
@@ -573,12 +574,11 @@ int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format for
     const Vec3 slot{meta_number(ref_survey, "slot_north_m", true),
                     meta_number(ref_survey, "slot_east_m", true),
                     meta_number(ref_survey, "slot_tvd_m", false)};
-    const double ref_d =
-        hole_diameter(ref_survey, ref_spec.file.survey, o.reference_diameter, "--reference-diameter");
+    const double ref_d = hole_diameter(ref_survey, ref_spec.file.survey, o.reference_diameter,
+                                       "--reference-diameter");
     const double off_d = hole_diameter(off.well.survey, off_spec.file.survey, o.offset_diameter,
                                        "--offset-diameter");
-    const std::size_t m =
-        off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
+    const std::size_t m = off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
     if (m < 1)
         throw InputError(off_spec.file.kop_where,
                          "the kick-off is above the parent's first station below its tie-on; "
@@ -609,8 +609,7 @@ int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format for
         "offset: " + o.offset_program + ", sidetrack of the reference at MD " +
             num(off.well.survey.md[off.well.kop_index], 8) + " m; last shared station MD " +
             num(ref_survey.md[m], 8) + " m"};
-    return write_clearance(o, ctx, format, rule, wells, {o.offset_program}, results, policy,
-                           stop);
+    return write_clearance(o, ctx, format, rule, wells, {o.offset_program}, results, policy, stop);
 }
 
 struct MergeCliOptions {
@@ -653,9 +652,11 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
         "clearance",
         "Separation factor between a reference well and its offsets (ISCWSA separation rule); "
         "exit 1 if any SF is below the policy's stop threshold");
-    cmd->add_option("--reference", o->reference, "Reference survey CSV (- for stdin); required");
-    cmd->add_option("--offset", o->offsets,
-                    "Offset survey CSV, folder of CSVs or glob (repeatable); required");
+    cmd->add_option("--reference", o->reference,
+                    "Reference survey CSV (- for stdin); required unless --reference-program");
+    cmd->add_option(
+        "--offset", o->offsets,
+        "Offset survey CSV, folder of CSVs or glob (repeatable); required unless --offset-program");
     cmd->add_option("--model,-m", o->model, "Error model of every well (YAML, ISCWSA JSON, .IPM)");
     cmd->add_option("--reference-model", o->reference_model, "Error model of the reference");
     cmd->add_option("--reference-program", o->reference_program,

@@ -237,7 +237,8 @@ void ClearanceWell::ensure_detail() const {
     d->local = !model_->parameters.has_gyro;
     for (std::size_t t = 0; t < d->full.terms.size(); ++t) {
         const ErrorTerm &term = *d->full.terms[t];
-        const bool one_interval = term.carry == Carry::None && !weighting_is_recurrence(term.weighting);
+        const bool one_interval =
+            term.carry == Carry::None && !weighting_is_recurrence(term.weighting);
         const bool summable = d->full.has_vector[t] || term.propagation == Propagation::Random;
         if (!one_interval || !summable)
             d->local = false;
