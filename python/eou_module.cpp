@@ -263,7 +263,13 @@ struct Program {
 
 void check_legs(const Program& p) {
     std::vector<eou::io::ProgramLegSpec> specs;
-    for (const auto& l : p.legs) specs.push_back({"", l.to_md, l.name, l.where});
+    for (const auto& l : p.legs) {
+        eou::io::ProgramLegSpec spec;
+        spec.to_md = l.to_md;
+        spec.name = l.name;
+        spec.where = l.where;
+        specs.push_back(spec);
+    }
     if (specs.empty()) throw eou::Error("a program needs at least one leg");
     eou::io::check_program_legs(specs);
 }
@@ -308,6 +314,11 @@ Program read_program(const std::string& path) {
     if (!f.parent.empty())
         throw eou::InputError(f.parent_where, "sidetrack programs (parent:) are not supported by "
                                               "eou.read_program; use `eou run --program`");
+    for (const auto& l : f.legs)
+        if (!l.to_md_given)
+            throw eou::InputError(l.where, "legs placed by the survey's leg column (no to_md) are "
+                                           "not supported by eou.read_program; give to_md, or "
+                                           "use `eou run --program`");
     Program p;
     p.name = !f.name.empty() ? f.name : f.file;
     p.file = f.file;

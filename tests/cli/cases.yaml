@@ -620,3 +620,23 @@ cases:
     file_contains:
       - file: "{tmp}/r.html"
         contains: ["<td>program</td><td>tests/data/program/a12.program.yaml</td><td>Well A-12 plan (3 legs)</td>", "Program 2: Well A-12 plan", "Legs of Well A-12 plan: R random per station, S systematic per leg", ">leg 1 GYRO-NS</text>", ">leg 2 ISCWSA MWD Rev5.11</text>", ">leg 3 ISCWSA MWD Rev5.11</text>", "Leg model GYRO-NS"]
+  - name: help-clearance-merge
+    args: [clearance, merge, --help]
+    exit: 0
+    stdout_contains: ["--shard I/N", "shards", "--format", "--output"]
+  - name: clearance-merge-refuses-a-table-without-shard-line
+    args: [clearance, merge, "-"]
+    stdin: "# eou clearance\noffset,sf,status\nb.csv,2,ok\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["<stdin>: no '# shard I/N: offsets A-B of M' line"]
+  - name: clearance-merge-missing-shard
+    args: [clearance, merge, "-"]
+    stdin: "# shard 1/2: offsets 1-1 of 2\n# policy: stop if SF < 1; ok otherwise; exit 1 if any SF < 1\n# summary: a.csv: min SF 2\noffset,sf,status\na.csv,2,ok\n"
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["missing shard 2/2"]
+  - name: clearance-requires-reference
+    args: [clearance, --offset, x.csv, --model, models/iscwsa-mwd-rev4.yaml]
+    exit: 2
+    stderr_contains: ["--reference", "is required"]
