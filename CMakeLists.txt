@@ -344,10 +344,13 @@ if(EOU_BUILD_FUZZ)
     tests/fuzz/fuzz_compass_ipm.cpp
     tests/fuzz/fuzz_datasheet_yaml.cpp
     tests/fuzz/fuzz_ekf_scenario.cpp
+    tests/fuzz/fuzz_formula.cpp
     tests/fuzz/fuzz_geomag_cof.cpp
     tests/fuzz/fuzz_inclinometer.cpp
     tests/fuzz/fuzz_ipm_yaml.cpp
     tests/fuzz/fuzz_iscwsa_json.cpp
+    tests/fuzz/fuzz_model_convert.cpp
+    tests/fuzz/fuzz_program_yaml.cpp
     tests/fuzz/fuzz_raw_survey_csv.cpp
     tests/fuzz/fuzz_sensor_log.cpp
     tests/fuzz/fuzz_survey_csv.cpp

@@ -4,6 +4,7 @@
 #include "eou/error.hpp"
 #include "eou/run.hpp"
 #include "eou/io/report_doc.hpp"
+#include "eou/io/station_table.hpp"
 #include "eou/io/table.hpp"
 #include "eou/svg_plot.hpp"
 #include "eou/units.hpp"
@@ -577,13 +578,43 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                                  fixed(u.horizontal.major, 4), fixed(u.horizontal.minor, 4),
                                  fixed(u.horizontal.major_azi / units::kDeg, 2)});
             }
+            // Past the bound, every station goes to a CSV beside the report (eou run's columns).
+            std::string csv_name;
+            if (step > 1) {
+                csv_name = stem + "-stations-" + std::to_string(s + 1) + ".csv";
+                std::ostringstream csv;
+                io::TableWriter::Options wo;
+                std::vector<std::string> cols = io::station_columns(false);
+                cols.resize(18); // through horiz_major_azi: the report derives no ellipsoid
+                io::TableWriter w(csv, io::Format::Csv,
+                                  {"eou " + in.version + " report: every station of " + sname +
+                                       ", " + in.models[0].label(),
+                                   "sigma: " + in.sigma_text,
+                                   "units: md, north, east, tvd, sigma_*, horiz_major, horiz_minor "
+                                   "in m; inc, azi, horiz_major_azi in deg; cov_* in m2 (1 sigma)"},
+                                  cols, wo);
+                for (const StationRow &row : r0.rows) {
+                    const StationUncertainty &u = row.k_sigma;
+                    w.begin_row();
+                    for (double v : {row.md, row.inc / units::kDeg, row.azi / units::kDeg,
+                                     row.north, row.east, row.tvd, row.cov.nn, row.cov.ee,
+                                     row.cov.vv, row.cov.ne, row.cov.nv, row.cov.ev, u.sigma_n,
+                                     u.sigma_e, u.sigma_v, u.horizontal.major, u.horizontal.minor,
+                                     u.horizontal.major_azi / units::kDeg})
+                        w.number(v);
+                    w.end_row();
+                }
+                w.finish();
+                rep.files.push_back({csv_name, csv.str()});
+            }
             doc.table({"MD (m)", "inc (deg)", "azi (deg)", "N (m)", "E (m)", "TVD (m)", "σN (m)",
                        "σE (m)", "σTVD (m)", "major (m)", "minor (m)", "major azi (deg)"},
                       srows, ks + " values; σ columns and semi-axes K-scaled, K = " + num(k, 4) +
                                  (step == 1 ? std::string()
                                             : "; one station in " + std::to_string(step) +
                                                   " of " + std::to_string(rows_n) +
-                                                  ", and TD (all stations: eou run)"));
+                                                  ", and TD (all stations: " + csv_name +
+                                                  ", beside this report)"));
         }
     }
 
@@ -654,8 +685,13 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         doc.heading(2, "Warnings");
         doc.list(rep.warnings);
     }
+    // [0] the report itself, then its SVGs (Markdown), then the full station tables.
+    std::vector<ReportFile> tables = std::move(rep.files);
+    rep.files.clear();
     for (auto &f : doc.finish(in.title))
         rep.files.push_back({std::move(f.name), std::move(f.content)});
+    for (auto &f : tables)
+        rep.files.push_back(std::move(f));
     return rep;
 }
 

@@ -71,7 +71,8 @@ struct ReportInputs {
 // Bounded size: the per-station table lists at most kMaxStationRows rows (past that, every
 // ceil((N - 1) / (kMaxStationRows - 1))-th station and TD, said in its caption), and each plot
 // series is decimated as svg::write_svg says (svg_plot.hpp), so a 1M-station survey gives a
-// report of about the size of a 2000-station one. The full table is `eou run`'s output.
+// report of about the size of a 2000-station one. Past the bound every station goes to a CSV
+// beside the report (Report::files, `<stem>-stations-<survey>.csv`).
 inline constexpr std::size_t kMaxStationRows = 2000;
 
 enum class ReportFormat { Html, Markdown };

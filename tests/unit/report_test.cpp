@@ -343,6 +343,16 @@ TEST(Report, LargeSurveyGivesABoundedReport) {
               std::string::npos);
     EXPECT_NE(html.find("<td>599990.00</td>"), std::string::npos) << "TD row kept";
     EXPECT_LE(count_of(html, "<tr"), 2000u + 200u) << "station table + the small tables";
+    // Every station in a CSV beside the report, named in the caption, equal to eou run's columns.
+    EXPECT_NE(html.find("all stations: big-stations-1.csv, beside this report"), std::string::npos);
+    const auto full = eou::test::read_csv(dir + "/big-stations-1.csv");
+    ASSERT_EQ(full.rows.size(), n);
+    const auto run = run_cli({"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
+                              dir + "/big.csv", "--columns", "md,cov_nn,sigma_n,horiz_major"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const std::string last = full.rows.back()[0] + "," + full.rows.back()[6] + "," +
+                             full.rows.back()[12] + "," + full.rows.back()[15];
+    EXPECT_NE(run.out.find("\n" + last + "\n"), std::string::npos) << last;
     for (const std::string &svg : svgs(html)) {
         std::size_t p = 0;
         while ((p = svg.find("points=\"", p)) != std::string::npos) {
