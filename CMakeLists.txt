@@ -341,6 +341,7 @@ endif()
 
 if(EOU_BUILD_FUZZ)
   set(EOU_FUZZ_SOURCES
+    tests/fuzz/fuzz_batch_naming.cpp
     tests/fuzz/fuzz_compass_ipm.cpp
     tests/fuzz/fuzz_datasheet_yaml.cpp
     tests/fuzz/fuzz_ekf_scenario.cpp
@@ -361,5 +362,8 @@ if(EOU_BUILD_FUZZ)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE eou_core)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    if(name STREQUAL "fuzz_batch_naming")
+      target_link_libraries(${name} PRIVATE eou_cli_lib) # batch_driver.cpp lives in the CLI
+    endif()
   endforeach()
 endif()

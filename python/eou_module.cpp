@@ -19,6 +19,7 @@
 #include "eou/error.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/datasheet_yaml.hpp"
+#include "eou/io/station_table.hpp"
 #include "eou/io/ekf_scenario.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/program_yaml.hpp"
@@ -386,6 +387,7 @@ struct Buffers {
     std::vector<std::vector<double>> per_term; // [t][k*9 + i*3 + j]
     std::vector<std::int64_t> leg;
     std::vector<std::string> terms, warnings;
+    std::vector<std::size_t> kept; // stations= : the stations kept, in order (empty: all)
 };
 
 void put_cov(double* d, const eou::Cov6& c) {
@@ -395,7 +397,7 @@ void put_cov(double* d, const eou::Cov6& c) {
 }
 
 void run_engine(const eou::WellTools& tools, const eou::Survey& survey, double sigma, bool per_term,
-                Buffers& b) {
+                Buffers& b, eou::io::StationSelection& selection) {
     const std::size_t n = survey.size();
     b.n = n;
     for (auto* v : {&b.md, &b.inc, &b.azi, &b.north, &b.east, &b.tvd, &b.hmaj, &b.hmin, &b.hazi})
@@ -426,6 +428,8 @@ void run_engine(const eou::WellTools& tools, const eou::Survey& survey, double s
             if (k >= n) throw eou::InternalError("well run produced station " + std::to_string(k) +
                                                  " of a survey of " + std::to_string(n));
             ++seen;
+            if (!selection.all() && (k + 1 < n ? selection.keep(r) : selection.keep_last(r)))
+                b.kept.push_back(k);
             b.md[k] = r.md;
             b.inc[k] = r.inc / kDeg;
             b.azi[k] = r.azi / kDeg;
@@ -460,6 +464,27 @@ void run_engine(const eou::WellTools& tools, const eou::Survey& survey, double s
         throw eou::InternalError("well run produced " + std::to_string(seen) + " rows for " +
                                  std::to_string(n) + " stations");
     b.warnings = run.warnings();
+    if (selection.all()) return;
+    selection.finish(); // a listed MD without a station is an error, as in `eou run --stations`
+    // Keep the selected stations only (the same rule as `eou run --stations`).
+    auto gather = [&](std::vector<double>& v, std::size_t w) {
+        std::vector<double> o;
+        o.reserve(b.kept.size() * w);
+        for (std::size_t k : b.kept) o.insert(o.end(), v.begin() + static_cast<long>(k * w),
+                                              v.begin() + static_cast<long>((k + 1) * w));
+        v.swap(o);
+    };
+    for (auto* v : {&b.md, &b.inc, &b.azi, &b.north, &b.east, &b.tvd, &b.hmaj, &b.hmin, &b.hazi})
+        gather(*v, 1);
+    gather(b.cov, 9);
+    for (auto* v : {&b.sigma_nev, &b.axes, &b.axes_azi, &b.axes_inc}) gather(*v, 3);
+    for (auto& v : b.per_term) gather(v, 9);
+    if (!b.leg.empty()) {
+        std::vector<std::int64_t> o;
+        for (std::size_t k : b.kept) o.push_back(b.leg[k]);
+        b.leg.swap(o);
+    }
+    b.n = b.kept.size();
 }
 
 py::array_t<double> move_out(const std::vector<double>& v, std::vector<py::ssize_t> shape) {
@@ -468,13 +493,16 @@ py::array_t<double> move_out(const std::vector<double>& v, std::vector<py::ssize
     return a;
 }
 
-Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma, bool per_term) {
+Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma, bool per_term,
+                 const std::string& stations) {
     if (!(sigma > 0) || !std::isfinite(sigma)) throw eou::Error("sigma must be a positive number");
+    // stations= as `eou run --stations` (td, every:N, every:30m, md:LIST; MDs in metres here).
+    eou::io::StationSelection selection(stations, 1.0);
     Buffers b;
     const auto t0 = std::chrono::steady_clock::now();
     {
         py::gil_scoped_release release;
-        run_engine(tools, *survey.survey, sigma, per_term, b);
+        run_engine(tools, *survey.survey, sigma, per_term, b, selection);
     }
     const auto t1 = std::chrono::steady_clock::now();
     const auto n = static_cast<py::ssize_t>(b.n);
@@ -515,12 +543,15 @@ Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma
     return r;
 }
 
-Result run(const Model& model, const Survey& survey, double sigma, bool per_term) {
-    return run_tools(eou::WellTools(*model.model), survey, sigma, per_term);
+Result run(const Model& model, const Survey& survey, double sigma, bool per_term,
+           const std::string& stations) {
+    return run_tools(eou::WellTools(*model.model), survey, sigma, per_term, stations);
 }
 
-Result run_program(const Program& program, const Survey& survey, double sigma, bool per_term) {
-    return run_tools(program_tools(program, depth_factor(survey)), survey, sigma, per_term);
+Result run_program(const Program& program, const Survey& survey, double sigma, bool per_term,
+                   const std::string& stations) {
+    return run_tools(program_tools(program, depth_factor(survey)), survey, sigma, per_term,
+                     stations);
 }
 
 // Columns named as in the `eou run` table (src/eou/io/station_table.hpp).
@@ -935,10 +966,11 @@ PYBIND11_MODULE(eou, m) {
              "DataFrame with the columns of the `eou run` table (needs pandas).");
 
     m.def("run", &run, py::arg("model"), py::arg("survey"), py::arg("sigma") = 2.0,
-          py::arg("per_term") = false,
-          "Propagates the model along the survey (the GIL is released while the engine runs).");
+          py::arg("per_term") = false, py::arg("stations") = "all",
+          "Propagates the model along the survey (the GIL is released while the engine runs). "
+          "stations: all, td, every:N, every:30m or md:LIST (metres), as eou run --stations.");
     m.def("run", &run_program, py::arg("program"), py::arg("survey"), py::arg("sigma") = 2.0,
-          py::arg("per_term") = false,
+          py::arg("per_term") = false, py::arg("stations") = "all",
           "Propagates a survey program along the survey (docs/survey-program.md): result.leg "
           "holds each station's leg; per_term keys are CODE for W and G terms (one per well) "
           "and CODE@legN for R and S terms when the program has several legs.");

@@ -358,3 +358,24 @@ def test_program_example_script_runs():
                          check=True, capture_output=True, text=True, cwd=ROOT, env=env).stdout
     assert "gyro then MWD: 268 stations, legs [1, 2]" in out
     assert "OADEV at tau = 0.01 s: 0.0100" in out
+
+
+@pytest.mark.parametrize("spec", ["td", "every:10", "every:300m", "md:600,1500,8000"])
+def test_run_stations_equals_cli(spec):
+    # stations= selects the stations `eou run --stations` writes (MDs in metres).
+    m = eou.load_model(MODEL)
+    s = eou.read_survey(SURVEY)
+    r = eou.run(m, s, stations=spec)
+    rows = cli("run", "--model", MODEL, "--survey", SURVEY, "--stations", spec)
+    assert len(r.md) == len(rows) > 0
+    for k, row in enumerate(rows):
+        assert same_printed(r.md[k], row["md"])
+        assert same_printed(r.cov[k, 0, 0], row["cov_nn"])
+        assert same_printed(r.horiz_major[k], row["horiz_major"])
+
+
+def test_run_stations_rejects_an_md_without_a_station():
+    m = eou.load_model(MODEL)
+    s = eou.read_survey(SURVEY)
+    with pytest.raises(eou.Error):
+        eou.run(m, s, stations="md:601")
