@@ -65,10 +65,8 @@ std::vector<Line> lines_under(const std::string& relative, const std::set<std::s
 const std::set<std::string> kSourceExts = {".cpp", ".hpp", ".h", ".cc", ".txt"};
 const std::set<std::string> kDocExts = {".md"};
 
-// Sources, README, docs, and the comments and provenance notes of models, test data, test
-// cases and scripts. (surveys/ is left out: surveys/thesis-wellbore-1.csv is hashed into the
-// golden report of tests/data/report, so its comment lines cannot change without regenerating
-// that golden.)
+// Sources, README, docs, and the comments and provenance notes of models, surveys, test data,
+// test cases and scripts.
 std::vector<Line> cited_text() {
     std::vector<Line> all = lines_under("src", kSourceExts);
     auto add = [&all](const std::string& where, const std::set<std::string>& exts) {
@@ -77,6 +75,7 @@ std::vector<Line> cited_text() {
     add("README.md", {});
     add("docs", kDocExts);
     add("models", {".yaml"});
+    add("surveys", {".csv"});
     add("tests/data", {".md", ".yaml"});
     add("tests/cases", {".yaml"});
     add("tests/cli/cases.yaml", {});
