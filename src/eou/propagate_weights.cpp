@@ -2,6 +2,8 @@
 // docs/error-model.md §2.3, §2.6, §4.5, §4.6; see propagate_impl.hpp.
 #include "eou/propagate_impl.hpp"
 
+#include <cstdio>
+
 namespace eou {
 
 void Propagator::Impl::load_geometry(std::size_t first, std::size_t count) {
@@ -178,6 +180,24 @@ void Propagator::Impl::eval_recurrence(Plan& pl, std::size_t first, std::size_t 
         double w = 0;
         if (st.in) {
             if (st.fresh) pl.h = 0;
+            // An x/y continuous gyro cannot sense a rotation about the hole axis when the hole is
+            // vertical (1/sin Ī), nor a z gyro when it is horizontal (1/cos Ī): the term is
+            // undefined there, not large (docs/error-model.md §4.5, §4.6).
+            if (st.dt > 0 && !std::isfinite(gyro_factor(r.factor, st.ibar))) {
+                char mdt[32];
+                std::snprintf(mdt, sizeof mdt, "%.10g", md[j]);
+                throw ModelError(
+                    format_location(pl.term->where) + (pl.term->where.file.empty() ? "" : ": ") +
+                    "term " + pl.term->code + " (continuous " +
+                    (r.factor == GyroConfiguration::Z ? "z" : "x/y") + " gyro) runs at MD " +
+                    mdt + " m, where the hole is " +
+                    (r.factor == GyroConfiguration::Z ? "horizontal" : "vertical") +
+                    " and the term is undefined (it divides by " +
+                    (r.factor == GyroConfiguration::Z ? "cos" : "sin") +
+                    " of the inclination); expected a hybrid tool that gyrocompasses there "
+                    "(parameters.gyro: mode hybrid with init_inc, as models/owsg-gyro-ns-ct.yaml; "
+                    "the ISCWSA JSON format cannot carry these switching parameters)");
+            }
             if (pl.exact_rw) {
                 // Increment variance τ_k = Δt f² (docs/error-model.md §4.8); unit weight in the section.
                 const double f = gyro_factor(r.factor, st.ibar);

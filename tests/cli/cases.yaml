@@ -640,3 +640,8 @@ cases:
     args: [clearance, --offset, x.csv, --model, models/iscwsa-mwd-rev4.yaml]
     exit: 2
     stderr_contains: ["--reference", "is required"]
+  - name: run-owsg-json-continuous-gyro-through-vertical
+    args: [run, --model, tests/data/owsg/GYRO-NS-CT.json, --survey, surveys/iscwsa-1.csv, --running-speed, "2743.2"]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["term GXY-GD (continuous x/y gyro) runs at MD 30 m, where the hole is vertical and the term is undefined (it divides by sin of the inclination); expected a hybrid tool"]

@@ -92,7 +92,17 @@ TEST(ModelRoundTrip, EveryFormatKeepsHashAndCovarianceOrRefusesNamingTheField) {
     for (const auto& f : files) {
         const ToolModel m = io::load_model_file(f);
         const std::string hash = model_hash(m);
-        const PropagationResult ref = run_on_well(m, s);
+        // A model the engine refuses on this well (a continuous x/y gyro running through the
+        // vertical top hole, from a format without the hybrid switch) must be refused alike
+        // after conversion.
+        std::string ref_error;
+        PropagationResult ref;
+        try {
+            ref = run_on_well(m, s);
+        } catch (const ModelError& e) {
+            ref_error = e.what();
+            ref_error = ref_error.substr(ref_error.find("term "));
+        }
         for (const Format& fmt : kFormats) {
             SCOPED_TRACE(f + " -> " + fmt.name);
             std::string text;
@@ -107,6 +117,17 @@ TEST(ModelRoundTrip, EveryFormatKeepsHashAndCovarianceOrRefusesNamingTheField) {
             const ToolModel back = fmt.read(text);
             EXPECT_EQ(model_hash(back), hash) << canonical_model_text(m) << "\n---\n"
                                               << canonical_model_text(back);
+            if (!ref_error.empty()) {
+                try {
+                    run_on_well(back, s);
+                    ADD_FAILURE() << "converted model runs; the original was refused: " << ref_error;
+                } catch (const ModelError& e) {
+                    const std::string w = e.what();
+                    EXPECT_EQ(w.substr(w.find("term ")), ref_error);
+                }
+                ++converted;
+                continue;
+            }
             const PropagationResult r = run_on_well(back, s);
             ASSERT_EQ(r.total.size(), ref.total.size());
             const std::size_t td = r.total.size() - 1;
