@@ -143,7 +143,9 @@ int execute(const SurveyOptions& o, Context& ctx) {
     if (!o.magnetic_model.empty()) p.magnetic_model = o.magnetic_model;
     if (o.allow_extrapolation) p.allow_extrapolation = true;
     WellParameters meta;
-    for (const auto& [k, v] : log.metadata) {
+    for (const auto& entry : log.metadata) {
+        const std::string& k = entry.first; // named: clang 14 cannot capture a structured binding
+        const std::string& v = entry.second;
         const std::string key = io::lower(k);
         const auto x = io::parse_real(v);
         auto number = [&](std::optional<double>& dst, double f) {
