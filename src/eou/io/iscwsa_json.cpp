@@ -593,7 +593,13 @@ std::string write_iscwsa_json(const ToolModel& m) {
     root["x_eou_parameters"] = xp;
     root["hash_function"] = "eou-sha256-canonical-1";
     root["hash_value"] = hash;
-    return root.dump(4) + "\n";
+    try {
+        return root.dump(4) + "\n";
+    } catch (const nlohmann::json::exception&) {
+        // JSON text is UTF-8: a name or description with other bytes cannot be written.
+        throw Error("model " + m.info.id + ": the ISCWSA JSON format cannot hold text that is not "
+                    "UTF-8 (a name, description or unit of the model or a term); expected UTF-8 text");
+    }
 }
 
 } // namespace eou::io
