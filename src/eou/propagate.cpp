@@ -256,16 +256,7 @@ CarriedTerm Propagator::carried(std::size_t t) const {
     CarriedTerm c;
     double add[6] = {0, 0, 0, 0, 0, 0};
     if (pl.exact_rw) {
-        const double* G = pl.rw_g;
-        const double* H = pl.rw_h;
-        const double* M = pl.rw_m;
-        const double s0 = pl.rw_s0;
-        add[0] = s0 * G[0] * G[0] - 2 * G[0] * H[0] + M[0];
-        add[1] = s0 * G[1] * G[1] - 2 * G[1] * H[1] + M[1];
-        add[2] = s0 * G[2] * G[2] - 2 * G[2] * H[2] + M[2];
-        add[3] = s0 * G[0] * G[1] - G[0] * H[1] - H[0] * G[1] + M[3];
-        add[4] = s0 * G[0] * G[2] - G[0] * H[2] - H[0] * G[2] + M[4];
-        add[5] = s0 * G[1] * G[2] - G[1] * H[2] - H[1] * G[2] + M[5];
+        exact_rw_cov(pl, pl.rw_g, add);
     } else if (pl.mode != Propagation::Random && !pl.random_including_k) {
         const double* s = pl.s;
         add[0] = s[0] * s[0];

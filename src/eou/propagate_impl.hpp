@@ -72,6 +72,20 @@ inline void check_lengths(const WellGeometry& w) {
         throw InternalError("well geometry arrays differ in length");
 }
 
+// docs/error-model.md §4.8: C = S0 Q Qᵀ − Q Hᵀ − H Qᵀ + M of the exact random walk at the
+// running vector Q (the kernel at each station; Propagator::carried at Q = G after a leg).
+inline void exact_rw_cov(const Plan& pl, const double Q[3], double c[6]) {
+    const double s0 = pl.rw_s0;
+    const double* H = pl.rw_h;
+    const double* M = pl.rw_m;
+    c[0] = s0 * Q[0] * Q[0] - 2 * Q[0] * H[0] + M[0];
+    c[1] = s0 * Q[1] * Q[1] - 2 * Q[1] * H[1] + M[1];
+    c[2] = s0 * Q[2] * Q[2] - 2 * Q[2] * H[2] + M[2];
+    c[3] = s0 * Q[0] * Q[1] - Q[0] * H[1] - H[0] * Q[1] + M[3];
+    c[4] = s0 * Q[0] * Q[2] - Q[0] * H[2] - H[0] * Q[2] + M[4];
+    c[5] = s0 * Q[1] * Q[2] - Q[1] * H[2] - H[1] * Q[2] + M[5];
+}
+
 // Elapsed time and sections of continuous gyro terms (docs/error-model.md §4.5, §4.6).
 class GyroClock {
 public:

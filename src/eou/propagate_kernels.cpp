@@ -13,15 +13,7 @@ void Propagator::Impl::accumulate_exact_rw(Plan &pl, std::size_t count, Emit &em
     double *G = pl.rw_g;
     double *H = pl.rw_h;
     double *M = pl.rw_m;
-    auto cov = [&](const double Q[3], double c[6]) {
-        const double s0 = pl.rw_s0;
-        c[0] = s0 * Q[0] * Q[0] - 2 * Q[0] * H[0] + M[0];
-        c[1] = s0 * Q[1] * Q[1] - 2 * Q[1] * H[1] + M[1];
-        c[2] = s0 * Q[2] * Q[2] - 2 * Q[2] * H[2] + M[2];
-        c[3] = s0 * Q[0] * Q[1] - Q[0] * H[1] - H[0] * Q[1] + M[3];
-        c[4] = s0 * Q[0] * Q[2] - Q[0] * H[2] - H[0] * Q[2] + M[4];
-        c[5] = s0 * Q[1] * Q[2] - Q[1] * H[2] - H[1] * Q[2] + M[5];
-    };
+    auto cov = [&](const double Q[3], double c[6]) { exact_rw_cov(pl, Q, c); };
     for (std::size_t j = 0; j < count; ++j) {
         if (fresh[j]) {
             double c[6];
