@@ -11,6 +11,7 @@
 #include "eou/io/inclinometer.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/iscwsa_json.hpp"
+#include "eou/io/program_yaml.hpp"
 #include "eou/io/sensor_log.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "eou/tolerance.hpp"
@@ -37,6 +38,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& readers() 
         {"iscwsa_json", [](const std::string& t) { eou::io::load_iscwsa_json_string(t, "f.json"); }},
         {"compass_ipm", [](const std::string& t) { eou::io::load_compass_ipm_string(t, "f.ipm"); }},
         {"inclinometer", [](const std::string& t) { std::istringstream in(t); eou::io::read_inclinometer_log(in, "f.csv"); }},
+        {"program_yaml", [](const std::string& t) { eou::io::read_program_string(t, "f.yaml", "dir"); }},
         {"ekf_scenario", [](const std::string& t) { eou::io::read_ekf_scenario_string(t, "f.yaml"); }},
         {"sensor_log",
          [](const std::string& t) {

@@ -77,3 +77,26 @@ TEST(YamlDocument, NestedDuplicateNamesItsLine) {
     const std::string e = error_of([&] { eou::io::load_datasheet_yaml_string(ds, "x.yaml"); });
     EXPECT_NE(e.find("x.yaml:5:3: duplicate key 'bias_instability'"), std::string::npos) << e;
 }
+
+// yaml-cpp 0.7 does not consume a ',' outside a flow collection: YAML::LoadAll then loops for
+// ever on empty documents (found by fuzz_program_yaml) and YAML::Load returns null as if the
+// file were empty. Every reader refuses it at the ',' instead, and stays bounded.
+TEST(YamlDocument, StrayCommaIsRefusedAtItsColumnNotLooped) {
+    const std::string ds = "datasheet_format: 1\nsensor: {name: X}\n";
+    for (const std::string& text : {std::string(","), std::string(" , MWD, run 2\n"),
+                                    std::string("# comment\n  ,\n")}) {
+        SCOPED_TRACE(text);
+        const std::string e = error_of([&] { eou::io::load_datasheet_yaml_string(text, "c.yaml"); });
+        const std::size_t col = text.find(',') - (text.rfind('\n', text.find(',')) == std::string::npos
+                                                      ? 0
+                                                      : text.rfind('\n', text.find(',')) + 1);
+        const std::string line = text[0] == '#' ? "2" : "1";
+        EXPECT_NE(e.find("c.yaml:" + line + ":" + std::to_string(col + 1) + ": unexpected ','"),
+                  std::string::npos)
+            << e;
+    }
+    // After a good first document the parser reports the stray ',' itself.
+    EXPECT_NE(error_of([&] { eou::io::load_datasheet_yaml_string(ds + ",\n", "c.yaml"); }), "");
+    EXPECT_NE(error_of([&] { eou::io::load_ipm_yaml_string(", a\n", "m.yaml"); }).find("m.yaml:1:1:"),
+              std::string::npos);
+}
