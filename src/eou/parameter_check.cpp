@@ -29,8 +29,12 @@ constexpr double kInf = 1e300;
 
 const Param kParams[] = {
     {&WellParameters::latitude, "--latitude", "latitude_deg", units::kDeg, "deg", -90, 90, false, false},
-    {&WellParameters::gravity, "--gravity", "gravity_mps2", 1.0, "m/s2", 0, kInf, true, true},
-    {&WellParameters::btotal, "--btotal", "btotal_nT", 1.0, "nT", 0, kInf, true, true},
+    // Earth's gravity is 9.78-9.83 m/s2 at the surface; a value far outside is a unit slip
+    // (1 for "1 g") or a typo, and would scale every accelerometer term silently.
+    {&WellParameters::gravity, "--gravity", "gravity_mps2", 1.0, "m/s2", 9.7, 9.9, false, false},
+    // The main geomagnetic field is ~22,000-67,000 nT at the surface (WMM2025); the range
+    // leaves room for crustal anomalies but refuses a value in the wrong unit (uT, gauss).
+    {&WellParameters::btotal, "--btotal", "btotal_nT", 1.0, "nT", 10000, 100000, false, false},
     {&WellParameters::dip, "--dip", "dip_deg", units::kDeg, "deg", -90, 90, true, true},
     {&WellParameters::declination, "--declination", "declination_deg", units::kDeg, "deg", -180, 180, false, false},
     {&WellParameters::convergence, "--convergence", "convergence_deg", units::kDeg, "deg", -180, 180, false, false},

@@ -200,6 +200,19 @@ cases:
     exit: 2
     stderr_contains: ["<stdin>: ", "dip_deg = 90 (from '# dip_deg:' in the survey); must be in (-90, 90) deg"]
     stdout_empty: true
+  # Physical ranges: gravity given as 1 (meaning "1 g") or Btotal in uT is refused, not used.
+  - name: parameter-gravity-out-of-earth-range
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --btotal, "50000", --dip, "72", --declination, "0", --gravity, "1e308"]
+    stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
+    exit: 2
+    stderr_contains: ["gravity_mps2 = 1e+308 (from --gravity); must be in [9.7, 9.9] m/s2"]
+    stdout_empty: true
+  - name: parameter-btotal-in-microtesla-from-metadata
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --dip, "72", --declination, "0"]
+    stdin: "# btotal_nT: 50\nmd,inc,azi\n0,0,0\n30,1,0\n"
+    exit: 2
+    stderr_contains: ["btotal_nT = 50 (from '# btotal_nT:' in the survey); must be in [10000, 100000] nT"]
+    stdout_empty: true
   - name: parameter-dip-from-model
     args: [run, --model, tests/cli/models/dip-90-parameter.yaml, --survey, "-"]
     stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
