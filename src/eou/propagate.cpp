@@ -146,41 +146,11 @@ bool Propagator::Impl::next_newest(Block& block) {
 
 void Propagator::Impl::save_state() {
     saved.resize(plans.size());
-    for (std::size_t t = 0; t < plans.size(); ++t) {
-        const Plan& p = plans[t];
-        PlanState& st = saved[t];
-        std::copy(p.acc, p.acc + kComponents, st.acc);
-        std::copy(p.s, p.s + 3, st.s);
-        std::copy(p.rw_h, p.rw_h + 3, st.rw_h);
-        std::copy(p.rw_m, p.rw_m + 6, st.rw_m);
-        std::copy(p.rw_g, p.rw_g + 3, st.rw_g);
-        st.h = p.h;
-        st.rw_s0 = p.rw_s0;
-        st.fwd = p.fwd;
-        st.fwi = p.fwi;
-        st.fwa = p.fwa;
-        st.above = p.above;
-        st.warned = p.warned;
-    }
+    for (std::size_t t = 0; t < plans.size(); ++t) saved[t] = plans[t];
 }
 
 void Propagator::Impl::restore_state() {
-    for (std::size_t t = 0; t < plans.size(); ++t) {
-        Plan& p = plans[t];
-        const PlanState& st = saved[t];
-        std::copy(st.acc, st.acc + kComponents, p.acc);
-        std::copy(st.s, st.s + 3, p.s);
-        std::copy(st.rw_h, st.rw_h + 3, p.rw_h);
-        std::copy(st.rw_m, st.rw_m + 6, p.rw_m);
-        std::copy(st.rw_g, st.rw_g + 3, p.rw_g);
-        p.h = st.h;
-        p.rw_s0 = st.rw_s0;
-        p.fwd = st.fwd;
-        p.fwi = st.fwi;
-        p.fwa = st.fwa;
-        p.above = st.above;
-        p.warned = st.warned;
-    }
+    for (std::size_t t = 0; t < plans.size(); ++t) static_cast<PlanRunning&>(plans[t]) = saved[t];
 }
 
 void throw_non_finite(const std::string& file, int line, double md, double inc,

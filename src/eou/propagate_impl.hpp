@@ -27,29 +27,33 @@ constexpr int kComponents = 6;
 
 enum class Kind { Pointwise, Formula, Xclh, Xcla, Recurrence };
 
-struct Plan {
+// Running state of one term (docs/error-model.md §2.7): everything the block loop changes.
+// Propagator::next_newest saves and restores it whole (a copy of this base), so a field added
+// here is covered, and a field that compute() changes must live here, or the rows of a
+// followed survey stop being the batch rows (tests/unit/streaming_test.cpp).
+struct PlanRunning {
+    double acc[kComponents] = {0, 0, 0, 0, 0, 0}; // R: sum e e^T
+    double s[3] = {0, 0, 0};                       // S/W/G: running sum of e
+    // Continuous gyro state (docs/error-model.md §4.5, §4.8).
+    double h = 0;
+    double rw_s0 = 0, rw_h[3] = {0, 0, 0}, rw_m[6] = {0, 0, 0, 0, 0, 0}, rw_g[3] = {0, 0, 0};
+    // Carry state (docs/error-model.md §4.6): weight frozen at the last crossing.
+    bool above = false;
+    double fwd = 0, fwi = 0, fwa = 0;
+    bool warned = false;
+};
+
+struct Plan : PlanRunning {
     const ErrorTerm* term = nullptr;
     Kind kind = Kind::Pointwise;
     double sigma = 0;
     Propagation mode = Propagation::Systematic;
     bool random_including_k = false; // XCL: e* = e, C_K = sum_{k<=K} e e^T
     std::optional<Formula> f_depth, f_inc, f_azi, f_north, f_east, f_vert;
-    bool warned = false;
-    // Running state (docs/error-model.md §2.7). Every field below that the block loop changes
-    // must also be saved and restored by Impl::PlanState (Propagator::next_newest), or the
-    // rows of a followed survey stop being the batch rows (tests/unit/streaming_test.cpp).
-    double acc[kComponents] = {0, 0, 0, 0, 0, 0}; // R: sum e e^T
-    double s[3] = {0, 0, 0};                       // S/W/G: running sum of e
     // Sections (docs/error-model.md §4.6): S/W/G sums restart at each flagged station, the finished sum
     // going into acc as an independent source.
     bool split_sections = false;
-    // Continuous gyro state (docs/error-model.md §4.5, §4.8).
-    double h = 0;
     bool exact_rw = false;
-    double rw_s0 = 0, rw_h[3] = {0, 0, 0}, rw_m[6] = {0, 0, 0, 0, 0, 0}, rw_g[3] = {0, 0, 0};
-    // Carry state (docs/error-model.md §4.6): weight frozen at the last crossing.
-    bool above = false;
-    double fwd = 0, fwi = 0, fwa = 0;
 };
 
 // Stations [base, base + size) of the well: the whole well, or a streaming window.
@@ -302,12 +306,8 @@ struct Propagator::Impl {
 
     // next_newest(): the running state of every plan, saved before the newest station is
     // computed and restored after, so that the station is computed again, now with its
-    // successor, when next() reaches it (every field of Plan that compute() changes).
-    struct PlanState {
-        double acc[kComponents], s[3], h, rw_s0, rw_h[3], rw_m[6], rw_g[3], fwd, fwi, fwa;
-        bool above, warned;
-    };
-    std::vector<PlanState> saved;
+    // successor, when next() reaches it.
+    std::vector<PlanRunning> saved;
     bool newest_given = false; // station `cursor` was already yielded by next_newest()
     void save_state();
     void restore_state();
