@@ -62,6 +62,7 @@ set(EOU_CORE_SOURCES
   src/eou/grid_convergence.cpp
   src/eou/io/atomic_file.cpp
   src/eou/io/binary_log.cpp
+  src/eou/io/clearance_inputs.cpp
   src/eou/io/clearance_shards.cpp
   src/eou/io/compass_ipm.cpp
   src/eou/io/csv_tokenizer.cpp

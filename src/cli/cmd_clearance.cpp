@@ -9,6 +9,7 @@
 #include "eou/clearance.hpp"
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
+#include "eou/io/clearance_inputs.hpp"
 #include "eou/io/clearance_shards.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/survey_csv.hpp"
@@ -49,119 +50,26 @@ struct ClearanceCliOptions {
     WellOptions well;
 };
 
-struct Threshold {
-    std::string name;
-    double below = 0;
-};
+using Threshold = io::ClearanceThreshold;
 
 std::string num(double v, int digits = 10) {
     return io::number_text(v, digits);
 }
 
-// Hole diameters: 0 (a line) to 10 m, so the radii subtracted from the centre distance stay
-// numbers of the same order as the wells' separations.
-constexpr RealRange kHoleDiameter{0, 10, "m"};
-constexpr double kMaxReferencePoints = 1e7;
-
-// "name: value" lines; '#' comments. Sorted by threshold; one must be named "stop".
+// Slot, hole diameter and policy: io/clearance_inputs.hpp (shared with the Python module).
 std::vector<Threshold> read_policy(const std::string &path) {
-    if (path.empty())
-        return {{"stop", 1.0}, {"caution", 1.5}};
-    std::ifstream in(path);
-    if (!in)
-        throw InputError({path, 0, 0, ""}, "cannot open the policy file");
-    std::vector<Threshold> out;
-    std::string line;
-    int lineno = 0;
-    while (std::getline(in, line)) {
-        ++lineno;
-        const auto hash = line.find('#');
-        if (hash != std::string::npos)
-            line.erase(hash);
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos)
-            continue;
-        const auto colon = line.find(':');
-        if (colon == std::string::npos)
-            throw InputError({path, lineno, static_cast<int>(first) + 1, ""},
-                             "expected 'name: threshold' (status when SF < threshold)");
-        std::string name = line.substr(first, colon - first);
-        while (!name.empty() && (name.back() == ' ' || name.back() == '\t'))
-            name.pop_back();
-        std::string value = line.substr(colon + 1);
-        value.erase(0, value.find_first_not_of(" \t"));
-        while (!value.empty() &&
-               (value.back() == ' ' || value.back() == '\r' || value.back() == '\t'))
-            value.pop_back();
-        double v = 0;
-        const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
-        if (name.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size() ||
-            !std::isfinite(v))
-            throw InputError({path, lineno, static_cast<int>(colon) + 2, name},
-                             "threshold \"" + value + "\" of '" + name +
-                                 "' is not a number; expected e.g. 'caution: 1.5'");
-        for (const auto &t : out)
-            if (t.name == name)
-                throw InputError({path, lineno, static_cast<int>(first) + 1, name},
-                                 "threshold '" + name + "' given twice");
-        out.push_back({name, v});
-    }
-    if (std::none_of(out.begin(), out.end(), [](const Threshold &t) { return t.name == "stop"; }))
-        throw InputError(
-            {path, 0, 0, ""},
-            "no 'stop' threshold; expected a line such as 'stop: 1.0' (exit 1 below it)");
-    std::sort(out.begin(), out.end(),
-              [](const Threshold &a, const Threshold &b) { return a.below < b.below; });
-    return out;
+    return io::read_clearance_policy(path);
 }
 
 std::string status_of(double sf, const std::vector<Threshold> &policy) {
-    for (const auto &t : policy)
-        if (sf < t.below)
-            return t.name;
-    return "ok";
-}
-
-// "8.5in", "216mm", "0.2159m" -> m. Bare numbers are rejected (the unit is not guessable).
-std::optional<double> parse_diameter(const std::string &text) {
-    std::string s = text;
-    s.erase(std::remove(s.begin(), s.end(), ' '), s.end());
-    double v = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || !std::isfinite(v) || v < 0)
-        return std::nullopt;
-    const std::string unit(r.ptr, static_cast<std::size_t>(s.data() + s.size() - r.ptr));
-    if (unit == "in" || unit == "\"")
-        return v * 0.0254;
-    if (unit == "mm")
-        return v * 1e-3;
-    if (unit == "m")
-        return v;
-    return std::nullopt;
-}
-
-const std::string *meta(const Survey &s, const std::string &key) {
-    for (const auto &[k, v] : s.metadata)
-        if (k == key)
-            return &v;
-    return nullptr;
+    return io::clearance_status(sf, policy);
 }
 
 double meta_number(const Survey &s, const std::string &key, bool required) {
-    const std::string *v = meta(s, key);
-    if (!v) {
-        if (!required)
-            return 0.0;
-        throw InputError({s.source, 0, 0, key},
-                         "no slot: expected metadata '# slot_north_m: N' and '# slot_east_m: E' "
-                         "(the wellhead in the common site frame, m; '# slot_tvd_m:' optional)");
-    }
-    double x = 0;
-    const auto r = std::from_chars(v->data(), v->data() + v->size(), x);
-    if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !std::isfinite(x))
-        throw InputError({s.source, 0, 0, key},
-                         "metadata '" + key + "' = \"" + *v + "\"; expected a number of metres");
-    return x;
+    if (!required && !io::survey_metadata(s, key))
+        return 0.0;
+    const Vec3 slot = io::survey_slot(s);
+    return key == "slot_north_m" ? slot[0] : key == "slot_east_m" ? slot[1] : slot[2];
 }
 
 // Folders give their *.csv files (sorted); patterns with * ? [ are expanded (sorted).
@@ -204,7 +112,8 @@ struct LoadedWell {
     std::string diameter_source;
 };
 
-// The one place a survey becomes a ClearanceWell: read, prepare, slot, hole size.
+// The one place a survey becomes a ClearanceWell: read, then io::clearance_well (prepare, slot,
+// hole size).
 LoadedWell load_well(const std::string &path, const ToolModel &model, const ClearanceCliOptions &o,
                      const std::string &cli_diameter, const char *diameter_option,
                      std::istream &stdin_stream) {
@@ -212,40 +121,13 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
     io::SurveyReadResult read = io::read_survey_csv_file(path, stdin_stream, o.well.read_options());
     for (auto &w : read.warnings)
         lw.warnings.push_back(w);
-    const Survey &s = read.survey;
-    const Vec3 slot{meta_number(s, "slot_north_m", true), meta_number(s, "slot_east_m", true),
-                    meta_number(s, "slot_tvd_m", false)};
-    double diameter = 0;
-    if (!cli_diameter.empty()) {
-        const auto d = parse_diameter(cli_diameter);
-        if (!d)
-            throw InputError({diameter_option, 0, 0, ""},
-                             "\"" + cli_diameter +
-                                 "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
-        diameter = *d;
-        check_range(diameter_option, diameter, kHoleDiameter);
-        lw.diameter_source = diameter_option;
-    } else if (const std::string *v = meta(s, "hole_diameter")) {
-        const auto d = parse_diameter(*v);
-        if (!d)
-            throw InputError({path, 0, 0, "hole_diameter"},
-                             "metadata 'hole_diameter' = \"" + *v +
-                                 "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
-        diameter = *d;
-        if (const std::string p = range_problem(diameter, kHoleDiameter); !p.empty())
-            throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
-        lw.diameter_source = "metadata";
-    } else {
-        throw InputError(
-            {path, 0, 0, "hole_diameter"},
-            std::string("no hole diameter: expected metadata '# hole_diameter: 8.5in' or ") +
-                diameter_option);
-    }
-    PreparedWell pw = prepare_well(model, s, o.well.parameters(), PositionMethod::MinimumCurvature);
-    for (auto &w : pw.warnings)
+    io::ClearanceWellInput in = io::clearance_well(read.survey, path, model, o.well.parameters(),
+                                                   o.well.time_base(), cli_diameter,
+                                                   diameter_option);
+    for (auto &w : in.warnings)
         lw.warnings.push_back(std::move(w));
-    lw.well = std::make_unique<ClearanceWell>(path, model, std::move(pw), o.well.time_base(), slot,
-                                              diameter);
+    lw.diameter_source = in.diameter_source;
+    lw.well = std::move(in.well);
     return lw;
 }
 
@@ -434,16 +316,7 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
             throw InputError({path, 0, 0, ""}, "offset is the reference survey itself");
     }
 
-    if (o.step > 0 && ref.well->size() > 1) {
-        // Work bound: --step 1e-300 asked for 1e303 reference points.
-        const double span = ref.well->md(ref.well->size() - 1) - ref.well->md(0);
-        if (span / o.step > kMaxReferencePoints)
-            throw InputError({"--step", 0, 0, ""},
-                             num(o.step) + " m over the reference's " + num(span) +
-                                 " m of MD gives more than " + num(kMaxReferencePoints) +
-                                 " reference points; use a step of at least " +
-                                 num(span / kMaxReferencePoints) + " m");
-    }
+    io::check_reference_step(*ref.well, o.step, "--step");
     const std::vector<PathPoint> points = reference_points(*ref.well, o.step);
     std::vector<Cov6> ref_cov(points.size());
     std::vector<std::vector<Vec3>> ref_g(points.size());
@@ -461,27 +334,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         r.diameter_source = off.diameter_source;
         r.radius = off.well->hole_radius();
         r.stations = off.well->size();
-        // Identical path and slot: every D is 0 (a copy of the reference under another name).
         const ClearanceWell &a = *ref.well;
         const ClearanceWell &b = *off.well;
-        if (a.size() == b.size()) {
-            bool same = true;
-            for (std::size_t k = 0; k < a.size() && same; ++k) {
-                const Vec3 pa = a.position(k), pb = b.position(k);
-                same = a.md(k) == b.md(k) && std::abs(pa[0] - pb[0]) < 1e-9 &&
-                       std::abs(pa[1] - pb[1]) < 1e-9 && std::abs(pa[2] - pb[2]) < 1e-9;
-            }
-            if (same)
-                throw InputError({offsets[i], 0, 0, ""},
-                                 "offset is identical to the reference " + o.reference +
-                                     " (same stations and slot); expected a different well");
-        }
-        if (b.md(b.size() - 1) < a.md(0) || b.md(0) > a.md(a.size() - 1))
-            throw InputError({offsets[i], 0, 0, ""}, "no common depth with the reference " +
-                                                         o.reference + ": MD " + num(b.md(0), 6) +
-                                                         "-" + num(b.md(b.size() - 1), 6) +
-                                                         " m against " + num(a.md(0), 6) + "-" +
-                                                         num(a.md(a.size() - 1), 6) + " m");
+        io::check_offset(a, o.reference, b, offsets[i]);
         r.pair = evaluate_pair(a, points, ref_cov, ref_g, b, co);
     });
     for (const auto &r : results)
@@ -508,29 +363,7 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
 // The diameter of a well: the CLI option, else the survey's hole_diameter metadata.
 double hole_diameter(const Survey &s, const std::string &path, const std::string &cli_diameter,
                      const char *option) {
-    if (!cli_diameter.empty()) {
-        const auto d = parse_diameter(cli_diameter);
-        if (!d)
-            throw InputError({option, 0, 0, ""},
-                             "\"" + cli_diameter +
-                                 "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
-        check_range(option, *d, kHoleDiameter);
-        return *d;
-    }
-    const std::string *v = meta(s, "hole_diameter");
-    if (!v)
-        throw InputError({path, 0, 0, "hole_diameter"},
-                         std::string("no hole diameter: expected metadata '# hole_diameter: "
-                                     "8.5in' or ") +
-                             option);
-    const auto d = parse_diameter(*v);
-    if (!d)
-        throw InputError({path, 0, 0, "hole_diameter"},
-                         "metadata 'hole_diameter' = \"" + *v +
-                             "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
-    if (const std::string p = range_problem(*d, kHoleDiameter); !p.empty())
-        throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
-    return *d;
+    return io::hole_diameter(s, path, cli_diameter, option).metres;
 }
 
 // A well (reference program) and its sidetrack (offset program, parent: the reference):
