@@ -170,6 +170,18 @@ TEST(SurveyCsv, UnknownColumnWarningsAreCapped) {
     EXPECT_EQ(io::read_survey_csv(few, "few.csv").warnings.size(), 2u);
 }
 
+// A whole-file read keeps the header's has_leg_column with the leg values (set_legs_from_column
+// and the Python module's eou.run of a program decide by it; docs/survey-program.md §3).
+TEST(SurveyCsv, WholeReadKeepsTheLegColumnFlag) {
+    std::istringstream with("md,inc,azi,leg\n0,0,0,gyro\n100,10,20,mwd\n");
+    const auto r = io::read_survey_csv(with, "legs.csv");
+    EXPECT_TRUE(r.survey.has_leg_column);
+    ASSERT_EQ(r.survey.leg.size(), 2u);
+    EXPECT_EQ(r.survey.leg[1], "mwd");
+    std::istringstream without("md,inc,azi\n0,0,0\n100,10,20\n");
+    EXPECT_FALSE(io::read_survey_csv(without, "plain.csv").survey.has_leg_column);
+}
+
 // Row-error policies of the streaming reader (survey_csv.hpp RowErrorPolicy): Collect reports
 // every bad row together at the end; Stop throws at the first with its location, after the good
 // rows before it were delivered; Skip reports each bad row and delivers every good one, the MD

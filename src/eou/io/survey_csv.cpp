@@ -746,6 +746,7 @@ SurveyReadResult collect(SurveyCsvReader& reader) {
     sv.params = h.params;
     sv.azimuth_reference = h.azimuth_reference;
     sv.metadata = h.metadata;
+    sv.has_leg_column = h.has_leg_column;
     result.depth_unit = reader.depth_unit();
     result.warnings = reader.warnings();
     return result;
