@@ -4,7 +4,8 @@
     PYTHONPATH=build/python python3 python/bench_run.py [STATIONS] [REPEATS]
 
 Splits the time into numpy -> eou.Survey (input conversion and checks), the engine (WellRun,
-GIL released) and engine buffers -> numpy arrays (output conversion); best of REPEATS.
+GIL released) and engine buffers -> numpy arrays (output conversion); best of REPEATS. With
+pandas installed, also Result.to_pandas() (the 27 columns of `eou run`).
 """
 import sys
 import time
@@ -19,6 +20,12 @@ md = np.linspace(0.0, 6000.0, n)                       # m
 inc = np.clip((md - 500.0) / 2500.0, 0.0, 1.0) * 85.0  # build to 85 deg
 azi = (30.0 + 40.0 * np.clip((md - 2000.0) / 3000.0, 0.0, 1.0)) % 360.0
 model = eou.load_model("models/iscwsa-mwd-rev5.yaml")
+
+def timed(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
 
 best = None
 for _ in range(repeats):
@@ -36,3 +43,9 @@ print(f"  numpy -> Survey   {conv_in * 1e3:9.2f} ms")
 print(f"  engine            {engine * 1e3:9.2f} ms  ({engine / n * 1e9:.0f} ns/station)")
 print(f"  result -> numpy   {conv_out * 1e3:9.2f} ms")
 print(f"  eou.run total     {run_total * 1e3:9.2f} ms")
+try:
+    import pandas  # noqa: F401
+    best_pd = min(timed(r.to_pandas) for _ in range(repeats))
+    print(f"  to_pandas()       {best_pd * 1e3:9.2f} ms")
+except ImportError:
+    print("  to_pandas()       (pandas not installed)")

@@ -6,17 +6,22 @@
 // the way the survey CSV reader checks rows (docs/cli.md "Survey CSV (input)"), and copies the
 // engine's results out of its reused buffers into numpy arrays that Python owns.
 // The other entry points wrap one library call each, as the CLI command of the same name does:
-// survey programs (io::read_program_file, WellTools legs; docs/survey-program.md), compare_all
+// survey programs (io::read_program_file, WellTools legs, set_legs_from_column, make_sidetrack;
+// docs/survey-program.md), clearance (io::clearance_well, evaluate_pair; src/eou/clearance.hpp,
+// src/eou/io/clearance_inputs.hpp, docs/clearance.md), compare_all
 // (src/eou/compare.hpp), allan::analyse (src/eou/allan.hpp, NIST SP 1065), ekf::simulate
 // (src/eou/ekf_sim.hpp) and datasheet_to_ipm_yaml (src/eou/datasheet.hpp, docs/datasheet.md).
 // Units as in the CLI (docs/cli.md "eou run"): m, m² (1σ covariance), degrees; K = sigma scales
 // the derived lengths only. Library exceptions map to eou.InputError / ModelError / NumericError.
-// Nothing prints; warnings are returned as lists of strings.
+// Nothing prints; warnings are returned as lists of strings. pandas is optional: the module
+// imports without it, and only the DataFrame paths (to_pandas) need it.
 #include "eou/allan.hpp"
 #include "eou/compare.hpp"
 #include "eou/datasheet.hpp"
+#include "eou/clearance.hpp"
 #include "eou/ekf_sim.hpp"
 #include "eou/error.hpp"
+#include "eou/io/clearance_inputs.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/datasheet_yaml.hpp"
 #include "eou/io/station_table.hpp"
@@ -27,6 +32,7 @@
 #include "eou/model.hpp"
 #include "eou/model_hash.hpp"
 #include "eou/run.hpp"
+#include "eou/sidetrack.hpp"
 #include "eou/station_row.hpp"
 #include "eou/survey.hpp"
 #include "eou/units.hpp"
@@ -39,6 +45,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -254,12 +261,24 @@ struct Program {
         std::optional<double> to_md; // survey depth unit; unset: to the end
         std::string name;
         eou::SourceLocation where;
+        bool to_md_given = true; // false: placed by the survey's leg column (by name)
     };
     std::string name, file, survey;
     eou::WellParameters well;
     eou::TieOn tie_on;
     std::vector<Leg> legs;
     std::vector<std::string> warnings;
+    // A sidetrack (docs/survey-program.md §5): the parent program with the survey it names
+    // (read when the program is read), and the kick-off MD in the sidetrack survey's unit.
+    std::shared_ptr<const Program> parent;
+    std::shared_ptr<const eou::Survey> parent_survey;
+    double parent_depth_factor = 1;
+    std::string parent_depth_unit;
+    std::optional<double> kop_md;
+    eou::SourceLocation kop_where;
+    bool by_column() const {
+        return std::any_of(legs.begin(), legs.end(), [](const Leg& l) { return !l.to_md_given; });
+    }
 };
 
 void check_legs(const Program& p) {
@@ -308,24 +327,26 @@ Program make_program(const py::sequence& legs, const std::string& name,
     return p;
 }
 
+std::string canonical_path(const std::string& p) {
+    std::error_code ec;
+    const auto c = std::filesystem::weakly_canonical(p, ec);
+    return ec ? p : c.string();
+}
+
 // read_program_file, then the models of the legs, each file loaded once (as load_program_tools
-// in src/cli/program_options.cpp). Sidetrack programs (a parent:) are not supported here.
-Program read_program(const std::string& path) {
+// in src/cli/program_options.cpp). A sidetrack's parents are read with it, each with the survey
+// its program names, in the order and with the refusals of `eou run --program`
+// (program_options.cpp resolve: a parent without survey:, a cycle of parents).
+Program read_program_chain(const std::string& path, std::vector<std::string>& chain) {
     const eou::io::ProgramFile f = eou::io::read_program_file(path);
-    if (!f.parent.empty())
-        throw eou::InputError(f.parent_where, "sidetrack programs (parent:) are not supported by "
-                                              "eou.read_program; use `eou run --program`");
-    for (const auto& l : f.legs)
-        if (!l.to_md_given)
-            throw eou::InputError(l.where, "legs placed by the survey's leg column (no to_md) are "
-                                           "not supported by eou.read_program; give to_md, or "
-                                           "use `eou run --program`");
     Program p;
     p.name = !f.name.empty() ? f.name : f.file;
     p.file = f.file;
     p.survey = f.survey;
     p.well = f.well;
     p.tie_on = f.tie_on;
+    p.kop_md = f.kop_md;
+    p.kop_where = f.kop_where;
     std::map<std::string, std::shared_ptr<const eou::ToolModel>> by_path;
     for (const eou::io::ProgramLegSpec& s : f.legs) {
         auto it = by_path.find(s.model);
@@ -341,9 +362,36 @@ Program read_program(const std::string& path) {
             for (const auto& w : m->load_warnings) p.warnings.push_back(w);
             it = by_path.emplace(s.model, m).first;
         }
-        p.legs.push_back({it->second, s.to_md, s.name, s.where});
+        p.legs.push_back({it->second, s.to_md, s.name, s.where, s.to_md_given});
     }
+    if (f.parent.empty()) return p;
+    const std::string key = canonical_path(f.parent);
+    for (const auto& c : chain)
+        if (c == key)
+            throw eou::InputError(f.parent_where,
+                                  "parent '" + f.parent + "' is already in this chain of "
+                                  "sidetracks (a cycle of parents); expected each program's "
+                                  "parent to be an earlier well");
+    chain.push_back(key);
+    auto parent = std::make_shared<Program>(read_program_chain(f.parent, chain));
+    if (parent->survey.empty())
+        throw eou::InputError(f.parent_where,
+                              "parent '" + f.parent + "' has no survey: key; a sidetrack's "
+                              "parent program must name its survey");
+    const Survey ps = read_survey(parent->survey, std::nullopt, std::nullopt);
+    for (const auto& w : ps.warnings) p.warnings.push_back(w);
+    for (const auto& w : parent->warnings) p.warnings.push_back(w);
+    p.parent_survey = ps.survey;
+    p.parent_depth_unit = ps.depth_unit;
+    const auto du = eou::io::parse_depth_unit(ps.depth_unit);
+    p.parent_depth_factor = du ? eou::io::depth_unit_factor(*du) : 1.0;
+    p.parent = std::move(parent);
     return p;
+}
+
+Program read_program(const std::string& path) {
+    std::vector<std::string> chain = {canonical_path(path)};
+    return read_program_chain(path, chain);
 }
 
 double depth_factor(const Survey& s) {
@@ -372,7 +420,9 @@ eou::WellTools program_tools(const Program& p, double factor) {
 struct Result {
     double sigma = 2.0;
     std::vector<std::string> terms;
-    std::vector<std::string> warnings;
+    std::vector<std::string> term_legs; // programs: the leg of each term as `eou run --per-term`
+    std::vector<std::string> warnings;  // prints it: "well" (W, G) or the 1-based leg
+    bool program = false;
     py::dict timing; // seconds: engine, convert (numpy arrays out)
     py::object md, inc, azi, north, east, tvd, cov, sigma_nev, horiz_major, horiz_minor,
         horiz_major_azi, axes, axes_azi, axes_inc, per_term;
@@ -386,7 +436,7 @@ struct Buffers {
         axes_azi, axes_inc;
     std::vector<std::vector<double>> per_term; // [t][k*9 + i*3 + j]
     std::vector<std::int64_t> leg;
-    std::vector<std::string> terms, warnings;
+    std::vector<std::string> terms, term_legs, warnings;
     std::vector<std::size_t> kept; // stations= : the stations kept, in order (empty: all)
 };
 
@@ -418,6 +468,9 @@ void run_engine(const eou::WellTools& tools, const eou::Survey& survey, double s
         if (tools.program && tools.legs.size() > 1 && run.term_leg(t) != eou::WellRun::kWholeWell)
             code += "@leg" + std::to_string(run.term_leg(t) + 1);
         b.terms.push_back(std::move(code));
+        b.term_legs.push_back(run.term_leg(t) == eou::WellRun::kWholeWell
+                                  ? std::string("well")
+                                  : std::to_string(run.term_leg(t) + 1));
     }
     if (per_term) b.per_term.assign(b.terms.size(), std::vector<double>(n * 9, 0.0));
     eou::WellRun::Block block;
@@ -493,8 +546,8 @@ py::array_t<double> move_out(const std::vector<double>& v, std::vector<py::ssize
     return a;
 }
 
-Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma, bool per_term,
-                 const std::string& stations) {
+Result run_tools(const eou::WellTools& tools, const eou::Survey& survey, double sigma,
+                 bool per_term, const std::string& stations) {
     if (!(sigma > 0) || !std::isfinite(sigma)) throw eou::Error("sigma must be a positive number");
     // stations= as `eou run --stations` (td, every:N, every:30m, md:LIST; MDs in metres here).
     eou::io::StationSelection selection(stations, 1.0);
@@ -502,13 +555,15 @@ Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma
     const auto t0 = std::chrono::steady_clock::now();
     {
         py::gil_scoped_release release;
-        run_engine(tools, *survey.survey, sigma, per_term, b, selection);
+        run_engine(tools, survey, sigma, per_term, b, selection);
     }
     const auto t1 = std::chrono::steady_clock::now();
     const auto n = static_cast<py::ssize_t>(b.n);
     Result r;
     r.sigma = sigma;
     r.terms = b.terms;
+    r.term_legs = b.term_legs;
+    r.program = tools.program;
     r.warnings = b.warnings;
     r.md = move_out(b.md, {n});
     r.inc = move_out(b.inc, {n});
@@ -545,42 +600,177 @@ Result run_tools(const eou::WellTools& tools, const Survey& survey, double sigma
 
 Result run(const Model& model, const Survey& survey, double sigma, bool per_term,
            const std::string& stations) {
-    return run_tools(eou::WellTools(*model.model), survey, sigma, per_term, stations);
+    return run_tools(eou::WellTools(*model.model), *survey.survey, sigma, per_term, stations);
 }
 
+// The well a program measures along `survey` (`factor` m per unit of its depths): its own legs,
+// or for a sidetrack the well make_sidetrack combines with its parents (src/eou/sidetrack.hpp),
+// as `eou run --program` does (program_options.cpp resolve).
+eou::SidetrackWell program_well(const Program& p, const eou::Survey& survey, double factor,
+                                const std::string& unit) {
+    eou::WellTools own = program_tools(p, factor);
+    eou::SidetrackWell w;
+    if (!p.parent) {
+        w.survey = survey;
+        w.tools = std::move(own);
+        return w;
+    }
+    const eou::SidetrackWell parent =
+        program_well(*p.parent, *p.parent_survey, p.parent_depth_factor, p.parent_depth_unit);
+    if (p.parent_depth_factor != factor)
+        throw eou::InputError(p.kop_where, "the parent's survey is in " + p.parent_depth_unit +
+                                               " and the sidetrack's in " + unit +
+                                               "; expected both in one depth unit");
+    return eou::make_sidetrack(parent.survey, parent.tools, *p.kop_md * factor, survey, own,
+                               p.kop_where);
+}
+
+// A program along a survey: a sidetrack combined with its parents first; legs placed by the
+// survey's leg column when it has one (eou::set_legs_from_column, docs/survey-program.md §3), as
+// `eou run --program` (src/cli/cmd_run.cpp).
 Result run_program(const Program& program, const Survey& survey, double sigma, bool per_term,
                    const std::string& stations) {
-    return run_tools(program_tools(program, depth_factor(survey)), survey, sigma, per_term,
-                     stations);
+    const double f = depth_factor(survey);
+    const eou::Survey& s = *survey.survey;
+    if (program.parent) {
+        if (program.by_column())
+            throw eou::Error("the sidetrack program has legs without to_md, but a sidetrack's "
+                             "legs are not placed by a leg column; expected to_md on every leg");
+        const eou::SidetrackWell w = program_well(program, s, f, survey.depth_unit);
+        return run_tools(w.tools, w.survey, sigma, per_term, stations);
+    }
+    eou::WellTools tools = program_tools(program, f);
+    if (program.by_column() && !s.has_leg_column)
+        throw eou::Error("the program has legs without to_md, placed by name by a 'leg' column, "
+                         "but survey " + s.source + " has no leg column; expected a leg (or "
+                         "tool) column, or to_md on every leg");
+    if (s.has_leg_column) eou::set_legs_from_column(tools, s);
+    return run_tools(tools, s, sigma, per_term, stations);
 }
 
-// Columns named as in the `eou run` table (src/eou/io/station_table.hpp).
-py::object to_pandas(const Result& r) {
-    py::module_ pd = py::module_::import("pandas");
-    py::object cov = r.cov;
-    py::object s = r.sigma_nev;
-    py::object ax = r.axes;
-    py::dict cols;
-    cols["md"] = r.md;
-    cols["inc"] = r.inc;
-    cols["azi"] = r.azi;
-    cols["north"] = r.north;
-    cols["east"] = r.east;
-    cols["tvd"] = r.tvd;
-    const char* names[6] = {"cov_nn", "cov_ee", "cov_vv", "cov_ne", "cov_nv", "cov_ev"};
+// pandas, or an ImportError that says what needs it and how to get it (the module itself
+// imports without pandas; only the DataFrame paths need it).
+py::module_ import_pandas(const char* what) {
+    try {
+        return py::module_::import("pandas");
+    } catch (const py::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+    }
+    throw py::import_error(std::string(what) + " needs pandas, which does not import; install it "
+                           "(Debian: apt-get install python3-pandas) or use the numpy arrays");
+}
+
+// The unit of each station-table column (the units line of `eou run`,
+// io::station_units_line): lengths m, angles deg, covariances m2 (1 sigma).
+std::string column_unit(const std::string& c) {
+    if (c.rfind("cov_", 0) == 0) return "m2";
+    if (c == "inc" || c == "azi" || c == "horiz_major_azi" ||
+        (c.rfind("axis_", 0) == 0 && c.size() > 6))
+        return "deg";
+    if (c == "leg" || c == "term") return "";
+    return "m";
+}
+
+py::dict frame_attrs(const std::vector<std::string>& columns, const py::object& sigma,
+                     const std::string& note) {
+    py::dict units;
+    for (const auto& c : columns) units[py::str(c)] = column_unit(c);
+    py::dict attrs;
+    attrs["units"] = units;
+    attrs["sigma"] = sigma;
+    attrs["note"] = note;
+    return attrs;
+}
+
+// Result.to_pandas(): the columns of the `eou run` table (io::station_columns(true), then leg
+// for a program), in its order; float64 columns, leg int64. per_term=True: the long table of
+// `eou run --per-term` (md, [leg,] term, cov_*), one row per station and term then TOTAL; leg
+// is "well" for W and G terms, the 1-based leg for R and S terms, "" for TOTAL, as printed.
+// attrs: units (column -> unit), sigma (K of the K-sigma columns; None for per_term).
+py::object to_pandas(const Result& r, bool per_term) {
+    py::module_ pd = import_pandas("Result.to_pandas()");
+    py::module_ np = py::module_::import("numpy");
     const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-    for (int c = 0; c < 6; ++c)
-        cols[names[c]] = cov[py::make_tuple(py::ellipsis(), ij[c][0], ij[c][1])];
-    cols["sigma_n"] = s[py::make_tuple(py::ellipsis(), 0)];
-    cols["sigma_e"] = s[py::make_tuple(py::ellipsis(), 1)];
-    cols["sigma_v"] = s[py::make_tuple(py::ellipsis(), 2)];
-    cols["horiz_major"] = r.horiz_major;
-    cols["horiz_minor"] = r.horiz_minor;
-    cols["horiz_major_azi"] = r.horiz_major_azi;
-    for (int a = 0; a < 3; ++a)
-        cols[py::str("axis_" + std::to_string(a + 1))] = ax[py::make_tuple(py::ellipsis(), a)];
-    if (!r.leg.is_none()) cols["leg"] = r.leg;
-    return pd.attr("DataFrame")(cols);
+    const char* cov_names[6] = {"cov_nn", "cov_ee", "cov_vv", "cov_ne", "cov_nv", "cov_ev"};
+    py::dict cols;
+    std::vector<std::string> names;
+    auto add = [&](const std::string& name, py::object v) {
+        cols[py::str(name)] = np.attr("ascontiguousarray")(v);
+        names.push_back(name);
+    };
+    if (per_term) {
+        if (r.per_term.is_none())
+            throw eou::Error("to_pandas(per_term=True): this result has no per-term "
+                             "covariances; run with per_term=True");
+        const py::dict pt = r.per_term.cast<py::dict>();
+        const auto n = static_cast<std::size_t>(py::len(r.md));
+        const std::size_t nt = r.terms.size() + 1; // the terms, then TOTAL
+        const auto rows = static_cast<py::ssize_t>(n * nt);
+        py::array_t<double> md(rows);
+        std::vector<py::array_t<double>> c(6, py::array_t<double>(0));
+        for (auto& a : c) a = py::array_t<double>(rows);
+        py::list term(rows), leg(rows);
+        const auto mdv = r.md.cast<py::array_t<double>>();
+        std::vector<py::array_t<double>> covs;
+        for (const auto& t : r.terms) covs.push_back(pt[py::str(t)].cast<py::array_t<double>>());
+        covs.push_back(r.cov.cast<py::array_t<double>>());
+        for (std::size_t k = 0; k < n; ++k)
+            for (std::size_t t = 0; t < nt; ++t) {
+                const std::size_t row = k * nt + t;
+                md.mutable_data()[row] = mdv.data()[k];
+                const bool total = t + 1 == nt;
+                std::string code = total ? "TOTAL" : r.terms[t];
+                if (!total && r.program) code = code.substr(0, code.find('@'));
+                term[row] = code;
+                leg[row] = total ? std::string() : r.program ? r.term_legs[t] : std::string();
+                const double* d = covs[t].data() + k * 9;
+                for (int q = 0; q < 6; ++q) c[q].mutable_data()[row] = d[ij[q][0] * 3 + ij[q][1]];
+            }
+        add("md", md);
+        if (r.program) add("leg", np.attr("array")(leg, "object"));
+        add("term", np.attr("array")(term, "object"));
+        for (int q = 0; q < 6; ++q) add(cov_names[q], c[q]);
+        py::object df = pd.attr("DataFrame")(cols);
+        df.attr("attrs").attr("update")(frame_attrs(
+            names, py::none(), "one row per station and term, then TOTAL; cov_* 1-sigma NEV"));
+        return df;
+    }
+    py::object cov = r.cov, s = r.sigma_nev, ax = r.axes, az = r.axes_azi, ai = r.axes_inc;
+    auto col = [](const py::object& a, int j) { return a[py::make_tuple(py::ellipsis(), j)]; };
+    for (const std::string& c : eou::io::station_columns(true)) {
+        if (c == "md") add(c, r.md);
+        else if (c == "inc") add(c, r.inc);
+        else if (c == "azi") add(c, r.azi);
+        else if (c == "north") add(c, r.north);
+        else if (c == "east") add(c, r.east);
+        else if (c == "tvd") add(c, r.tvd);
+        else if (c == "sigma_n") add(c, col(s, 0));
+        else if (c == "sigma_e") add(c, col(s, 1));
+        else if (c == "sigma_v") add(c, col(s, 2));
+        else if (c == "horiz_major") add(c, r.horiz_major);
+        else if (c == "horiz_minor") add(c, r.horiz_minor);
+        else if (c == "horiz_major_azi") add(c, r.horiz_major_azi);
+        else if (c.rfind("cov_", 0) == 0) {
+            int q = 0;
+            while (q < 6 && c != cov_names[q]) ++q;
+            if (q == 6) throw eou::InternalError("station column " + c + " unknown to to_pandas");
+            add(c, cov[py::make_tuple(py::ellipsis(), ij[q][0], ij[q][1])]);
+        } else if (c.rfind("axis_", 0) == 0) {
+            const int a = c[5] - '1';
+            if (c.size() == 6) add(c, col(ax, a));
+            else if (c.substr(6) == "_azi") add(c, col(az, a));
+            else if (c.substr(6) == "_inc") add(c, col(ai, a));
+            else throw eou::InternalError("station column " + c + " unknown to to_pandas");
+        } else {
+            throw eou::InternalError("station column " + c + " unknown to to_pandas");
+        }
+    }
+    if (!r.leg.is_none()) add("leg", r.leg);
+    py::object df = pd.attr("DataFrame")(cols);
+    df.attr("attrs").attr("update")(frame_attrs(
+        names, py::float_(r.sigma),
+        "cov_* 1-sigma NEV covariance; sigma_*, horiz_*, axis_1..3 K-sigma (K = attrs['sigma'])"));
+    return df;
 }
 
 // A list of dicts, or a DataFrame of them when pandas imports.
@@ -632,6 +822,10 @@ py::object compare(const py::sequence& candidates, const py::sequence& surveys_i
             is_program.push_back(false);
         } else {
             programs.push_back(h.cast<Program>());
+            if (programs.back().parent || programs.back().by_column())
+                throw eou::Error("compare: program '" + programs.back().name + "' is a sidetrack "
+                                 "or places its legs by a leg column; compare takes programs "
+                                 "with to_md on every leg (run it with eou.run)");
             labels.push_back(programs.back().name.empty() ? "program" : programs.back().name);
             is_program.push_back(true);
         }
@@ -832,6 +1026,256 @@ py::object ekf(const std::string& scenario, const std::string& schedule, int run
     return rows_or_frame(out);
 }
 
+// eou.clearance: the ISCWSA separation rule between a reference well and its offsets, as
+// `eou clearance --reference R --offset O... --model M` (src/cli/cmd_clearance.cpp): the wells
+// from io::clearance_well (slot and hole diameter from the survey metadata or the given
+// diameters, src/eou/io/clearance_inputs.hpp), reference_points and the reference covariances
+// once, then per offset io::check_offset and evaluate_pair (src/eou/clearance.hpp), status from
+// the policy thresholds (io::clearance_status). Offsets are evaluated one after the other with
+// the GIL released. Columns as the CLI's rows; summaries as its "summary:" lines.
+struct ClearanceResult {
+    std::vector<std::string> columns; // the CLI's column order
+    py::dict data;                    // column -> numpy array
+    py::list summaries;               // one dict per offset
+    std::vector<std::string> offsets, warnings;
+    py::dict parameters;
+};
+
+const std::vector<std::string>& clearance_columns() {
+    static const std::vector<std::string> c = {
+        "offset",      "ref_md",     "ref_tvd",      "ref_north",   "ref_east",
+        "offset_md",   "offset_tvd", "offset_north", "offset_east", "horiz_bearing",
+        "cc_distance", "ref_pcr",    "offset_pcr",   "calc_hole",   "sf",
+        "masd",        "separation", "status"};
+    return c;
+}
+
+std::string clearance_unit(const std::string& c) {
+    if (c == "offset" || c == "status" || c == "sf") return "";
+    if (c == "horiz_bearing") return "deg";
+    return "m";
+}
+
+// A well argument of eou.clearance: an eou.Survey (its metadata as read by eou.read_survey) or a
+// path (str or os.PathLike) read as the CLI reads it. The name is the path as given, else the
+// survey's source.
+struct ClearanceSurvey {
+    std::shared_ptr<const eou::Survey> survey;
+    std::string name;
+};
+
+ClearanceSurvey clearance_survey(const py::handle& h, std::vector<std::string>& warnings) {
+    if (py::isinstance<Survey>(h)) {
+        const Survey& s = h.cast<const Survey&>();
+        return {s.survey, s.survey->source};
+    }
+    const std::string path = py::module_::import("os").attr("fspath")(h).cast<std::string>();
+    Survey s = read_survey(path, std::nullopt, std::nullopt);
+    for (auto& w : s.warnings) warnings.push_back(w);
+    return {s.survey, path};
+}
+
+std::shared_ptr<const eou::ToolModel> model_arg(const py::object& m) {
+    return m.is_none() ? nullptr : m.cast<const Model&>().model;
+}
+
+// The CLI's bounds of the rule's constants (cmd_clearance.cpp), located at the keyword.
+void check_param(const char* name, double v, double lo, bool lo_open, double hi) {
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+    if (!ok)
+        throw eou::InputError({name, 0, 0, name},
+                              std::string(name) + " = " + eou::io::number_text(v, 10) +
+                                  " is outside the accepted range " + (lo_open ? "(" : "[") +
+                                  eou::io::number_text(lo, 10) + ", " +
+                                  eou::io::number_text(hi, 10) + "]");
+}
+
+ClearanceResult clearance(const py::object& reference, const py::object& offsets_in,
+                          const py::object& model, const py::object& reference_model,
+                          const py::object& offset_model, double k, double sigma_pa,
+                          double surface_margin, std::optional<std::string> reference_diameter,
+                          std::optional<std::string> offset_diameter, const std::string& scan,
+                          double step, bool correlated, double sf_cutoff, bool prune,
+                          const py::object& policy_in) {
+    check_param("k", k, 0, true, 100);
+    check_param("sigma_pa", sigma_pa, 0, true, 1000);
+    check_param("surface_margin", surface_margin, 0, false, 1000);
+    check_param("step", step, 0, false, 1e5);
+    check_param("sf_cutoff", sf_cutoff, 0, false, 1e6);
+    eou::ClearanceOptions co;
+    co.k = k;
+    co.sigma_pa = sigma_pa;
+    co.surface_margin = surface_margin;
+    co.step = step;
+    co.correlated = correlated;
+    co.sf_cutoff = sf_cutoff;
+    co.prune = prune;
+    if (scan == "3d") co.scan = eou::ScanMode::ThreeD;
+    else if (scan == "horizontal") co.scan = eou::ScanMode::Horizontal;
+    else if (scan == "normal-plane") co.scan = eou::ScanMode::NormalPlane;
+    else throw eou::InputError({"scan", 0, 0, "scan"}, "scan = \"" + scan +
+                                                           "\"; expected 3d, horizontal or normal-plane");
+    std::vector<eou::io::ClearanceThreshold> policy;
+    if (policy_in.is_none()) {
+        policy = eou::io::read_clearance_policy("");
+    } else if (py::isinstance<py::dict>(policy_in)) {
+        for (const auto& [name, v] : policy_in.cast<py::dict>())
+            policy.push_back({name.cast<std::string>(), v.cast<double>()});
+        policy = eou::io::clearance_policy(std::move(policy), "policy");
+    } else {
+        policy = eou::io::read_clearance_policy(
+            py::module_::import("os").attr("fspath")(policy_in).cast<std::string>());
+    }
+    auto ref_model = model_arg(reference_model);
+    auto off_model = model_arg(offset_model);
+    if (!ref_model) ref_model = model_arg(model);
+    if (!off_model) off_model = model_arg(model);
+    if (!ref_model || !off_model)
+        throw eou::InputError({"model", 0, 0, "model"},
+                              "no error model: give model=, or reference_model= and offset_model=");
+
+    ClearanceResult out;
+    const ClearanceSurvey ref = clearance_survey(reference, out.warnings);
+    std::vector<ClearanceSurvey> offs;
+    if (py::isinstance<py::str>(offsets_in) || py::isinstance<Survey>(offsets_in) ||
+        py::hasattr(offsets_in, "__fspath__")) {
+        offs.push_back(clearance_survey(offsets_in, out.warnings));
+    } else {
+        for (const auto& h : offsets_in) offs.push_back(clearance_survey(h, out.warnings));
+    }
+    if (offs.empty()) throw eou::InputError({"offsets", 0, 0, "offsets"}, "no offsets; expected "
+                                                                          "offset surveys");
+    struct Evaluated {
+        eou::ClearancePair pair;
+        double radius = 0;
+        std::string diameter_source;
+        std::vector<std::string> warnings;
+    };
+    std::vector<Evaluated> results(offs.size());
+    double ref_radius = 0;
+    {
+        py::gil_scoped_release release;
+        const eou::WellParameters none;
+        const eou::TimeBase time;
+        eou::io::ClearanceWellInput r = eou::io::clearance_well(
+            *ref.survey, ref.name, *ref_model, none, time, reference_diameter.value_or(""),
+            "reference_diameter");
+        for (auto& w : r.warnings) out.warnings.push_back(std::move(w));
+        ref_radius = r.well->hole_radius();
+        eou::io::check_reference_step(*r.well, step, "step");
+        const std::vector<eou::PathPoint> points = eou::reference_points(*r.well, step);
+        std::vector<eou::Cov6> ref_cov(points.size());
+        std::vector<std::vector<eou::Vec3>> ref_g(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i)
+            ref_cov[i] = r.well->covariance(points[i], correlated ? &ref_g[i] : nullptr);
+        for (std::size_t i = 0; i < offs.size(); ++i) {
+            eou::io::ClearanceWellInput o = eou::io::clearance_well(
+                *offs[i].survey, offs[i].name, *off_model, none, time,
+                offset_diameter.value_or(""), "offset_diameter");
+            eou::io::check_offset(*r.well, ref.name, *o.well, offs[i].name);
+            results[i].radius = o.well->hole_radius();
+            results[i].diameter_source = o.diameter_source;
+            results[i].warnings = std::move(o.warnings);
+            results[i].pair = eou::evaluate_pair(*r.well, points, ref_cov, ref_g, *o.well, co);
+        }
+    }
+    std::size_t n = 0;
+    for (const auto& e : results) {
+        n += e.pair.rows.size();
+        for (const auto& w : e.warnings) out.warnings.push_back(w);
+    }
+    const auto rows = static_cast<py::ssize_t>(n);
+    py::list offset_col(rows), status_col(rows);
+    std::vector<py::array_t<double>> num;
+    for (std::size_t c = 1; c + 1 < clearance_columns().size(); ++c) num.emplace_back(rows);
+    py::ssize_t j = 0;
+    const double stop = eou::io::clearance_stop(policy);
+    for (std::size_t i = 0; i < offs.size(); ++i) {
+        const auto& e = results[i];
+        for (const eou::ClearanceRow& r : e.pair.rows) {
+            const double v[16] = {r.ref_md,       r.ref_tvd,      r.ref_north,    r.ref_east,
+                                  r.offset_md,    r.offset_tvd,   r.offset_north, r.offset_east,
+                                  r.bearing / kDeg, r.distance,   r.ref_pcr,      r.offset_pcr,
+                                  r.calc_hole,    r.sf,           r.masd,         r.separation};
+            for (std::size_t c = 0; c < 16; ++c) {
+                if (!std::isfinite(v[c]))
+                    throw eou::NumericError("clearance of " + offs[i].name + ": " +
+                                            clearance_columns()[c + 1] + " is not finite at "
+                                            "reference MD " + eou::io::number_text(r.ref_md, 10));
+                num[c].mutable_data()[j] = v[c];
+            }
+            offset_col[j] = offs[i].name;
+            status_col[j] = eou::io::clearance_status(r.sf, policy);
+            ++j;
+        }
+        py::dict d;
+        d["offset"] = offs[i].name;
+        d["rows"] = e.pair.rows.size();
+        if (e.pair.rows.empty()) {
+            d["min_sf"] = py::none();
+            d["ref_md"] = py::none();
+            d["offset_md"] = py::none();
+            d["status"] = py::none();
+        } else {
+            const auto& m = e.pair.rows[e.pair.min_row];
+            d["min_sf"] = m.sf;
+            d["ref_md"] = m.ref_md;
+            d["offset_md"] = m.offset_md;
+            d["status"] = eou::io::clearance_status(m.sf, policy);
+        }
+        d["below_stop"] = !e.pair.rows.empty() && e.pair.rows[e.pair.min_row].sf < stop;
+        d["hole_radius"] = e.radius;
+        d["diameter_source"] = e.diameter_source;
+        d["beyond_cutoff"] = e.pair.beyond_cutoff;
+        d["pruned"] = e.pair.pruned;
+        d["no_point"] = e.pair.no_point;
+        out.summaries.append(d);
+        out.offsets.push_back(offs[i].name);
+    }
+    py::module_ np = py::module_::import("numpy");
+    out.columns = clearance_columns();
+    out.data["offset"] = np.attr("array")(offset_col, "object");
+    for (std::size_t c = 0; c < num.size(); ++c) out.data[py::str(out.columns[c + 1])] = num[c];
+    out.data["status"] = np.attr("array")(status_col, "object");
+    py::dict p;
+    p["k"] = k;
+    p["sigma_pa"] = sigma_pa;
+    p["surface_margin"] = surface_margin;
+    p["scan"] = scan;
+    p["step"] = step;
+    p["correlated"] = correlated;
+    p["sf_cutoff"] = sf_cutoff;
+    p["reference"] = ref.name;
+    p["reference_hole_radius"] = ref_radius;
+    py::dict pol;
+    for (const auto& t : policy) pol[py::str(t.name)] = t.below;
+    p["policy"] = pol;
+    out.parameters = p;
+    return out;
+}
+
+py::object clearance_to_pandas(const ClearanceResult& r, bool summary) {
+    py::module_ pd = import_pandas("ClearanceResult.to_pandas()");
+    py::dict units;
+    py::object df;
+    if (summary) {
+        df = pd.attr("DataFrame")(r.summaries);
+        for (const char* c : {"ref_md", "offset_md", "hole_radius"}) units[c] = "m";
+    } else {
+        py::dict cols;
+        for (const auto& c : r.columns) {
+            cols[py::str(c)] = r.data[py::str(c)];
+            units[py::str(c)] = clearance_unit(c);
+        }
+        df = pd.attr("DataFrame")(cols);
+    }
+    df.attr("attrs")["units"] = units;
+    df.attr("attrs")["parameters"] = r.parameters;
+    df.attr("attrs")["note"] = "PCR 1 sigma; sf dimensionless; horiz_bearing grid, of the offset "
+                               "point from the reference point";
+    return df;
+}
+
 // eou.model_from_datasheet: the model `eou model from-datasheet` writes
 // (src/cli/cmd_model_datasheet.cpp), loaded from the generated IPM YAML in memory.
 Model model_from_datasheet(const std::string& path) {
@@ -962,8 +1406,10 @@ PYBIND11_MODULE(eou, m) {
                       "programs: leg of each station (1-based, int64; the tie-on is in leg 1); "
                       "None for a single model")
         .def("__len__", [](const Result& r) { return py::len(r.md); })
-        .def("to_pandas", &to_pandas,
-             "DataFrame with the columns of the `eou run` table (needs pandas).");
+        .def("to_pandas", &to_pandas, py::arg("per_term") = false,
+             "DataFrame with the columns of the `eou run` table, or with per_term=True the "
+             "long table of `eou run --per-term`; attrs['units'] names each column's unit and "
+             "attrs['sigma'] the K of the K-sigma columns. Needs pandas (ImportError without).");
 
     m.def("run", &run, py::arg("model"), py::arg("survey"), py::arg("sigma") = 2.0,
           py::arg("per_term") = false, py::arg("stations") = "all",
@@ -987,6 +1433,19 @@ PYBIND11_MODULE(eou, m) {
         .def_property_readonly("survey", [](const Program& p) { return p.survey; },
                                "the program's survey: path (resolved), or '' when not given")
         .def_property_readonly("warnings", [](const Program& p) { return p.warnings; })
+        .def_property_readonly("parent",
+                               [](const Program& p) {
+                                   return p.parent ? py::cast(*p.parent) : py::object(py::none());
+                               },
+                               "a sidetrack's parent program (read with it), else None")
+        .def_property_readonly("kop_md",
+                               [](const Program& p) {
+                                   return p.kop_md ? py::object(py::float_(*p.kop_md))
+                                                   : py::object(py::none());
+                               },
+                               "a sidetrack's kick-off MD in its survey's depth unit, else None")
+        .def_property_readonly("by_column", &Program::by_column,
+                               "True when legs without to_md are placed by the survey's leg column")
         .def_property_readonly("legs",
                                [](const Program& p) {
                                    py::list out;
@@ -1025,6 +1484,44 @@ PYBIND11_MODULE(eou, m) {
           "--scenario FILE`: schedule continuous | burst:20s/10s | single:0.2Hz | chain:N[,...]; "
           "fusion naive | ci | both. Rows (one per node and fusion) with the columns of the "
           "`eou ekf` summary, angles in degrees; a DataFrame when pandas imports.");
+    py::class_<ClearanceResult> cr(
+        m, "ClearanceResult",
+        "Rows of eou.clearance, one per reference point and offset, as numpy columns named as "
+        "the `eou clearance` table: offset, status (str); ref_/offset_ md, tvd, north, east, "
+        "cc_distance, ref_pcr, offset_pcr (1 sigma), calc_hole, masd, separation (m); "
+        "horiz_bearing (deg); sf. summaries: one dict per offset (min_sf, ref_md, offset_md, "
+        "status, below_stop, hole_radius, rows, ...).");
+    cr.def_readonly("columns", &ClearanceResult::columns)
+        .def_readonly("summaries", &ClearanceResult::summaries)
+        .def_readonly("offsets", &ClearanceResult::offsets)
+        .def_readonly("warnings", &ClearanceResult::warnings)
+        .def_readonly("parameters", &ClearanceResult::parameters)
+        .def("__getitem__", [](const ClearanceResult& r, const std::string& c) -> py::object {
+            if (!r.data.contains(c)) throw py::key_error(c);
+            return r.data[py::str(c)];
+        })
+        .def("__len__", [](const ClearanceResult& r) { return py::len(r.data["sf"]); })
+        .def("to_pandas", &clearance_to_pandas, py::arg("summary") = false,
+             "DataFrame of the rows (summary=True: of the per-offset summaries); attrs['units'] "
+             "names each column's unit. Needs pandas (ImportError without).");
+    for (const std::string& c : clearance_columns())
+        cr.def_property_readonly(c.c_str(), [c](const ClearanceResult& r) -> py::object {
+            return r.data[py::str(c)];
+        });
+    m.def("clearance", &clearance, py::arg("reference"), py::arg("offsets"),
+          py::arg("model") = py::none(), py::kw_only(), py::arg("reference_model") = py::none(),
+          py::arg("offset_model") = py::none(), py::arg("k") = 3.5, py::arg("sigma_pa") = 0.5,
+          py::arg("surface_margin") = 0.3, py::arg("reference_diameter") = py::none(),
+          py::arg("offset_diameter") = py::none(), py::arg("scan") = "3d", py::arg("step") = 0.0,
+          py::arg("correlated") = false, py::arg("sf_cutoff") = 0.0, py::arg("prune") = true,
+          py::arg("policy") = py::none(),
+          "ISCWSA separation factor between a reference well and its offsets, as `eou "
+          "clearance` (docs/clearance.md): reference and offsets are survey CSV paths or "
+          "eou.Survey objects read by eou.read_survey (metadata slot_north_m, slot_east_m, "
+          "hole_diameter); diameters as text with unit ('8.5in', '216mm') override the "
+          "metadata; scan 3d | horizontal | normal-plane; step m (0: reference stations); "
+          "policy None (stop 1.0, caution 1.5), a dict {name: SF} with 'stop', or a policy "
+          "file. The GIL is released while the wells are evaluated.");
     m.def("model_from_datasheet", &model_from_datasheet, py::arg("path"),
           "The model `eou model from-datasheet` builds from a datasheet YAML (datasheet_format: 1).");
 }

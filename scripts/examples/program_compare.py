@@ -21,8 +21,10 @@ print(f"2-sigma horizontal semi-major at TD: {r.horiz_major[-1]:.2f} m")
 top = sorted(r.per_term, key=lambda t: -(r.per_term[t][-1, 0, 0] + r.per_term[t][-1, 1, 1]))[:3]
 print("largest horizontal terms at TD:", ", ".join(top))
 
-# 2. The program against the MWD model alone, judged on capability against 1 % of MD.
-for row in eou.compare([program, mwd], [survey], ["h=1%"], policy="capability"):
+# 2. The program against the MWD model alone, judged on capability against 1 % of MD (a pandas
+#    DataFrame when pandas imports, else a list of dicts).
+rows = eou.compare([program, mwd], [survey], ["h=1%"], policy="capability")
+for row in (rows.to_dict("records") if hasattr(rows, "to_dict") else rows):
     print(f"{row['model']}: worst utilisation {row['worst_utilisation']:.3f} {row['verdict']}")
 
 # 3. Allan deviation of a simulated gyro rate record (white noise 0.01 deg/s at 100 Hz).
