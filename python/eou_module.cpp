@@ -1075,6 +1075,129 @@ ClearanceSurvey clearance_survey(const py::handle& h, std::vector<std::string>& 
     return {s.survey, path};
 }
 
+// One offset evaluated: its rows and what its summary says.
+struct Evaluated {
+    eou::ClearancePair pair;
+    double radius = 0;
+    std::string diameter_source;
+    std::vector<std::string> warnings;
+};
+
+// The rows of every offset as numpy columns (status from the policy) and one summary per offset.
+void fill_table(ClearanceResult& out, const std::vector<std::string>& names,
+                const std::vector<Evaluated>& results,
+                const std::vector<eou::io::ClearanceThreshold>& policy) {
+    std::size_t n = 0;
+    for (const auto& e : results) {
+        n += e.pair.rows.size();
+        for (const auto& w : e.warnings) out.warnings.push_back(w);
+    }
+    const auto rows = static_cast<py::ssize_t>(n);
+    py::list offset_col(rows), status_col(rows);
+    std::vector<py::array_t<double>> num;
+    for (std::size_t c = 1; c + 1 < clearance_columns().size(); ++c) num.emplace_back(rows);
+    std::size_t j = 0;
+    const double stop = eou::io::clearance_stop(policy);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const auto& e = results[i];
+        for (const eou::ClearanceRow& r : e.pair.rows) {
+            const double v[16] = {r.ref_md,       r.ref_tvd,      r.ref_north,    r.ref_east,
+                                  r.offset_md,    r.offset_tvd,   r.offset_north, r.offset_east,
+                                  r.bearing / kDeg, r.distance,   r.ref_pcr,      r.offset_pcr,
+                                  r.calc_hole,    r.sf,           r.masd,         r.separation};
+            for (std::size_t c = 0; c < 16; ++c) {
+                if (!std::isfinite(v[c]))
+                    throw eou::NumericError("clearance of " + names[i] + ": " +
+                                            clearance_columns()[c + 1] + " is not finite at "
+                                            "reference MD " + eou::io::number_text(r.ref_md, 10));
+                num[c].mutable_data()[j] = v[c];
+            }
+            offset_col[j] = names[i];
+            status_col[j] = eou::io::clearance_status(r.sf, policy);
+            ++j;
+        }
+        py::dict d;
+        d["offset"] = names[i];
+        d["rows"] = e.pair.rows.size();
+        if (e.pair.rows.empty()) {
+            d["min_sf"] = py::none();
+            d["ref_md"] = py::none();
+            d["offset_md"] = py::none();
+            d["status"] = py::none();
+        } else {
+            const auto& m = e.pair.rows[e.pair.min_row];
+            d["min_sf"] = m.sf;
+            d["ref_md"] = m.ref_md;
+            d["offset_md"] = m.offset_md;
+            d["status"] = eou::io::clearance_status(m.sf, policy);
+        }
+        d["below_stop"] = !e.pair.rows.empty() && e.pair.rows[e.pair.min_row].sf < stop;
+        d["hole_radius"] = e.radius;
+        d["diameter_source"] = e.diameter_source;
+        d["beyond_cutoff"] = e.pair.beyond_cutoff;
+        d["pruned"] = e.pair.pruned;
+        d["no_point"] = e.pair.no_point;
+        out.summaries.append(d);
+        out.offsets.push_back(names[i]);
+    }
+    py::module_ np = py::module_::import("numpy");
+    out.columns = clearance_columns();
+    out.data["offset"] = np.attr("array")(offset_col, "object");
+    for (std::size_t c = 0; c < num.size(); ++c) out.data[py::str(out.columns[c + 1])] = num[c];
+    out.data["status"] = np.attr("array")(status_col, "object");
+}
+
+// A well and its sidetrack (docs/clearance.md §2.3), as `eou clearance --reference-program R
+// --offset-program S` (cmd_clearance.cpp execute_sidetrack): `off` kicks off from `ref`; the
+// pair's stations at and below the last shared one, SharedWellPair's relative covariance when
+// `correlated` (shared_pair_rows, src/eou/clearance.hpp).
+Evaluated clearance_sidetrack(const Program& ref, const Program& off, const eou::ClearanceOptions& co,
+                              const std::string& ref_diameter, const std::string& off_diameter,
+                              double& ref_radius) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!off.parent || !fs::equivalent(off.parent->file, ref.file, ec))
+        throw eou::InputError({off.file, 0, 0, "parent"},
+                              "not a sidetrack of the reference program " + ref.file +
+                                  "; expected 'parent:' naming it");
+    if (ref.parent)
+        throw eou::InputError({ref.file, 0, 0, "parent"},
+                              "the reference is itself a sidetrack; expected the well the offset "
+                              "kicks off from to start at its own tie-on");
+    if (off.survey.empty())
+        throw eou::InputError({off.file, 0, 0, "survey"},
+                              "no survey: key; expected the program to name its survey");
+    const Survey own = read_survey(off.survey, std::nullopt, std::nullopt);
+    Evaluated e;
+    e.warnings = own.warnings;
+    py::gil_scoped_release release;
+    const eou::SidetrackWell w = program_well(off, *own.survey, depth_factor(own), own.depth_unit);
+    // The parent as read with the sidetrack: its tools point to the models the sidetrack's upper
+    // legs point to, as SharedWellPair requires.
+    const eou::Survey& ref_survey = *off.parent_survey;
+    const eou::WellTools ref_tools = program_tools(*off.parent, off.parent_depth_factor);
+    const eou::Vec3 slot = eou::io::survey_slot(ref_survey);
+    const double ref_d =
+        eou::io::hole_diameter(ref_survey, off.parent->survey, ref_diameter, "reference_diameter")
+            .metres;
+    const eou::io::HoleDiameter off_d =
+        eou::io::hole_diameter(w.survey, off.survey, off_diameter, "offset_diameter");
+    const std::size_t m = w.kop_interpolated ? w.kop_index - 1 : w.kop_index;
+    if (m < 1)
+        throw eou::InputError(off.kop_where,
+                              "the kick-off is above the parent's first station below its tie-on; "
+                              "expected a KOP at or below it");
+    const eou::RunSettings rs;
+    const eou::SharedWellPair pair(ref_tools, ref_survey, w.tools, w.survey, m, rs);
+    e.pair.rows = eou::shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d.metres, co.correlated, co);
+    for (std::size_t i = 0; i < e.pair.rows.size(); ++i)
+        if (e.pair.rows[i].sf < e.pair.rows[e.pair.min_row].sf) e.pair.min_row = i;
+    e.radius = 0.5 * off_d.metres;
+    e.diameter_source = off_d.source;
+    ref_radius = 0.5 * ref_d;
+    return e;
+}
+
 std::shared_ptr<const eou::ToolModel> model_arg(const py::object& m) {
     return m.is_none() ? nullptr : m.cast<const Model&>().model;
 }
@@ -1126,6 +1249,42 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
         policy = eou::io::read_clearance_policy(
             py::module_::import("os").attr("fspath")(policy_in).cast<std::string>());
     }
+    if (py::isinstance<Program>(reference) || py::isinstance<Program>(offsets_in)) {
+        if (!py::isinstance<Program>(reference) || !py::isinstance<Program>(offsets_in))
+            throw eou::InputError({"reference", 0, 0, "reference"},
+                                  "a well and its sidetrack are given as two programs (reference "
+                                  "and its sidetrack); expected both to be eou.Program");
+        if (!model.is_none() || !reference_model.is_none() || !offset_model.is_none())
+            throw eou::InputError({"model", 0, 0, "model"},
+                                  "the programs name their models; expected no model with "
+                                  "programs");
+        if (step > 0 || scan != "3d" || sf_cutoff > 0)
+            throw eou::InputError({"reference", 0, 0, "reference"},
+                                  "a well and its sidetrack are evaluated at stations in 3-D "
+                                  "only; expected no step, scan or sf_cutoff");
+        const Program& rp = reference.cast<const Program&>();
+        const Program& op = offsets_in.cast<const Program&>();
+        ClearanceResult out;
+        double ref_radius = 0;
+        const std::vector<Evaluated> results = {clearance_sidetrack(
+            rp, op, co, reference_diameter.value_or(""), offset_diameter.value_or(""), ref_radius)};
+        fill_table(out, {op.file}, results, policy);
+        py::dict p;
+        p["k"] = k;
+        p["sigma_pa"] = sigma_pa;
+        p["surface_margin"] = surface_margin;
+        p["scan"] = scan;
+        p["step"] = step;
+        p["correlated"] = correlated;
+        p["sf_cutoff"] = sf_cutoff;
+        p["reference"] = rp.file;
+        p["reference_hole_radius"] = ref_radius;
+        py::dict pol;
+        for (const auto& t : policy) pol[py::str(t.name)] = t.below;
+        p["policy"] = pol;
+        out.parameters = p;
+        return out;
+    }
     auto ref_model = model_arg(reference_model);
     auto off_model = model_arg(offset_model);
     if (!ref_model) ref_model = model_arg(model);
@@ -1145,12 +1304,6 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
     }
     if (offs.empty()) throw eou::InputError({"offsets", 0, 0, "offsets"}, "no offsets; expected "
                                                                           "offset surveys");
-    struct Evaluated {
-        eou::ClearancePair pair;
-        double radius = 0;
-        std::string diameter_source;
-        std::vector<std::string> warnings;
-    };
     std::vector<Evaluated> results(offs.size());
     double ref_radius = 0;
     {
@@ -1179,64 +1332,9 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
             results[i].pair = eou::evaluate_pair(*r.well, points, ref_cov, ref_g, *o.well, co);
         }
     }
-    std::size_t n = 0;
-    for (const auto& e : results) {
-        n += e.pair.rows.size();
-        for (const auto& w : e.warnings) out.warnings.push_back(w);
-    }
-    const auto rows = static_cast<py::ssize_t>(n);
-    py::list offset_col(rows), status_col(rows);
-    std::vector<py::array_t<double>> num;
-    for (std::size_t c = 1; c + 1 < clearance_columns().size(); ++c) num.emplace_back(rows);
-    py::ssize_t j = 0;
-    const double stop = eou::io::clearance_stop(policy);
-    for (std::size_t i = 0; i < offs.size(); ++i) {
-        const auto& e = results[i];
-        for (const eou::ClearanceRow& r : e.pair.rows) {
-            const double v[16] = {r.ref_md,       r.ref_tvd,      r.ref_north,    r.ref_east,
-                                  r.offset_md,    r.offset_tvd,   r.offset_north, r.offset_east,
-                                  r.bearing / kDeg, r.distance,   r.ref_pcr,      r.offset_pcr,
-                                  r.calc_hole,    r.sf,           r.masd,         r.separation};
-            for (std::size_t c = 0; c < 16; ++c) {
-                if (!std::isfinite(v[c]))
-                    throw eou::NumericError("clearance of " + offs[i].name + ": " +
-                                            clearance_columns()[c + 1] + " is not finite at "
-                                            "reference MD " + eou::io::number_text(r.ref_md, 10));
-                num[c].mutable_data()[j] = v[c];
-            }
-            offset_col[j] = offs[i].name;
-            status_col[j] = eou::io::clearance_status(r.sf, policy);
-            ++j;
-        }
-        py::dict d;
-        d["offset"] = offs[i].name;
-        d["rows"] = e.pair.rows.size();
-        if (e.pair.rows.empty()) {
-            d["min_sf"] = py::none();
-            d["ref_md"] = py::none();
-            d["offset_md"] = py::none();
-            d["status"] = py::none();
-        } else {
-            const auto& m = e.pair.rows[e.pair.min_row];
-            d["min_sf"] = m.sf;
-            d["ref_md"] = m.ref_md;
-            d["offset_md"] = m.offset_md;
-            d["status"] = eou::io::clearance_status(m.sf, policy);
-        }
-        d["below_stop"] = !e.pair.rows.empty() && e.pair.rows[e.pair.min_row].sf < stop;
-        d["hole_radius"] = e.radius;
-        d["diameter_source"] = e.diameter_source;
-        d["beyond_cutoff"] = e.pair.beyond_cutoff;
-        d["pruned"] = e.pair.pruned;
-        d["no_point"] = e.pair.no_point;
-        out.summaries.append(d);
-        out.offsets.push_back(offs[i].name);
-    }
-    py::module_ np = py::module_::import("numpy");
-    out.columns = clearance_columns();
-    out.data["offset"] = np.attr("array")(offset_col, "object");
-    for (std::size_t c = 0; c < num.size(); ++c) out.data[py::str(out.columns[c + 1])] = num[c];
-    out.data["status"] = np.attr("array")(status_col, "object");
+    std::vector<std::string> names;
+    for (const auto& o : offs) names.push_back(o.name);
+    fill_table(out, names, results, policy);
     py::dict p;
     p["k"] = k;
     p["sigma_pa"] = sigma_pa;

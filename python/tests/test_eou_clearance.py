@@ -378,3 +378,46 @@ def test_without_pandas(monkeypatch):
         c.to_pandas()
     rows = eou.compare([eou.load_model(MODEL)], [eou.read_survey(SURVEY)], ["h=1%"])
     assert isinstance(rows, list) and isinstance(rows[0], dict)
+
+
+# ---- a well and its sidetrack -------------------------------------------------------------
+
+SIDE = CLEAR / "sidetrack"
+
+
+@pytest.mark.parametrize("correlated", [False, True])
+def test_sidetrack_clearance_equals_cli(correlated):
+    parent, st = str(SIDE / "parent.program.yaml"), str(SIDE / "st1.program.yaml")
+    got = eou.clearance(eou.read_program(parent), eou.read_program(st), correlated=correlated)
+    flags = ["--correlated"] if correlated else []
+    text = cli_text("clearance", "--reference-program", parent, "--offset-program", st, *flags,
+                    ok=(0, 1))
+    check_clearance(got, text)
+    assert got.offsets == [st]
+
+
+def test_sidetrack_clearance_errors():
+    parent, st = eou.read_program(str(SIDE / "parent.program.yaml")), eou.read_program(
+        str(SIDE / "st1.program.yaml"))
+    with pytest.raises(eou.InputError) as e:
+        eou.clearance(st, parent)  # reversed: the offset is not a sidetrack of the reference
+    assert e.value.field == "parent"
+    with pytest.raises(eou.InputError):
+        eou.clearance(parent, st, scan="horizontal")
+    with pytest.raises(eou.InputError):
+        eou.clearance(parent, st, eou.load_model(MODEL))
+    with pytest.raises(eou.InputError):
+        eou.clearance(parent, REF)
+
+
+def test_sidetrack_kop_outside_parent_is_input_error(tmp_path):
+    text = open(PROG / "a12-st1.program.yaml").read().replace("kop_md: 2025", "kop_md: 99999")
+    text = text.replace("parent: a12.program.yaml", f"parent: {PROG / 'a12.program.yaml'}")
+    text = text.replace("survey: a12-st1.csv", f"survey: {PROG / 'a12-st1.csv'}")
+    text = text.replace("../../../models/", f"{ROOT / 'models'}/")
+    p = tmp_path / "far.program.yaml"
+    p.write_text(text)
+    prog = eou.read_program(str(p))
+    with pytest.raises(eou.InputError) as e:
+        eou.run(prog, eou.read_survey(prog.survey))
+    assert e.value.file == str(p) and e.value.line > 0 and "outside the parent" in str(e.value)
