@@ -600,7 +600,12 @@ Result run_tools(const eou::WellTools& tools, const eou::Survey& survey, double 
 
 Result run(const Model& model, const Survey& survey, double sigma, bool per_term,
            const std::string& stations) {
-    return run_tools(eou::WellTools(*model.model), *survey.survey, sigma, per_term, stations);
+    Result r = run_tools(eou::WellTools(*model.model), *survey.survey, sigma, per_term, stations);
+    if (survey.survey->has_leg_column) // as `eou run --model` warns (src/cli/cmd_run.cpp)
+        r.warnings.insert(r.warnings.begin(),
+                          survey.survey->source + ": the leg column names survey-program legs; "
+                                                  "with a single model it is not used");
+    return r;
 }
 
 // The well a program measures along `survey` (`factor` m per unit of its depths): its own legs,
@@ -1151,8 +1156,8 @@ void fill_table(ClearanceResult& out, const std::vector<std::string>& names,
 // --offset-program S` (cmd_clearance.cpp execute_sidetrack): `off` kicks off from `ref`; the
 // pair's stations at and below the last shared one, SharedWellPair's relative covariance when
 // `correlated` (shared_pair_rows, src/eou/clearance.hpp).
-Evaluated clearance_sidetrack(const Program& ref, const Program& off, const eou::ClearanceOptions& co,
-                              const std::string& ref_diameter, const std::string& off_diameter,
+Evaluated clearance_sidetrack(const Program& ref, const Program& off,
+                              const eou::ClearanceOptions& co, const std::string& ref_diameter, const std::string& off_diameter,
                               double& ref_radius) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -1189,7 +1194,8 @@ Evaluated clearance_sidetrack(const Program& ref, const Program& off, const eou:
                               "expected a KOP at or below it");
     const eou::RunSettings rs;
     const eou::SharedWellPair pair(ref_tools, ref_survey, w.tools, w.survey, m, rs);
-    e.pair.rows = eou::shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d.metres, co.correlated, co);
+    e.pair.rows =
+        eou::shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d.metres, co.correlated, co);
     for (std::size_t i = 0; i < e.pair.rows.size(); ++i)
         if (e.pair.rows[i].sf < e.pair.rows[e.pair.min_row].sf) e.pair.min_row = i;
     e.radius = 0.5 * off_d.metres;
@@ -1236,8 +1242,9 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
     if (scan == "3d") co.scan = eou::ScanMode::ThreeD;
     else if (scan == "horizontal") co.scan = eou::ScanMode::Horizontal;
     else if (scan == "normal-plane") co.scan = eou::ScanMode::NormalPlane;
-    else throw eou::InputError({"scan", 0, 0, "scan"}, "scan = \"" + scan +
-                                                           "\"; expected 3d, horizontal or normal-plane");
+    else
+        throw eou::InputError({"scan", 0, 0, "scan"},
+                              "scan = \"" + scan + "\"; expected 3d, horizontal or normal-plane");
     std::vector<eou::io::ClearanceThreshold> policy;
     if (policy_in.is_none()) {
         policy = eou::io::read_clearance_policy("");

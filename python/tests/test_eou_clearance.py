@@ -421,3 +421,11 @@ def test_sidetrack_kop_outside_parent_is_input_error(tmp_path):
     with pytest.raises(eou.InputError) as e:
         eou.run(prog, eou.read_survey(prog.survey))
     assert e.value.file == str(p) and e.value.line > 0 and "outside the parent" in str(e.value)
+
+
+def test_leg_column_with_a_single_model_is_named_in_warnings():
+    s = eou.read_survey(str(PROG / "a12-legs.csv"))
+    r = eou.run(eou.load_model(MODEL), s)
+    assert any("the leg column names survey-program legs" in w for w in r.warnings)
+    assert not any("leg column" in w for w in eou.run(eou.load_model(MODEL),
+                                                      eou.read_survey(SURVEY)).warnings)

@@ -137,9 +137,8 @@ void check_offset(const ClearanceWell &a, const std::string &ref_name, const Cle
     if (b.md(b.size() - 1) < a.md(0) || b.md(0) > a.md(a.size() - 1))
         throw InputError({off_name, 0, 0, ""},
                          "no common depth with the reference " + ref_name + ": MD " +
-                             num(b.md(0), 6) + "-" + num(b.md(b.size() - 1), 6) +
-                             " m against " + num(a.md(0), 6) + "-" +
-                             num(a.md(a.size() - 1), 6) + " m");
+                             num(b.md(0), 6) + "-" + num(b.md(b.size() - 1), 6) + " m against " +
+                             num(a.md(0), 6) + "-" + num(a.md(a.size() - 1), 6) + " m");
 }
 
 void check_reference_step(const ClearanceWell &ref, double step, const std::string &option) {
@@ -148,11 +147,11 @@ void check_reference_step(const ClearanceWell &ref, double step, const std::stri
     // Work bound: a step of 1e-300 asked for 1e303 reference points.
     const double span = ref.md(ref.size() - 1) - ref.md(0);
     if (span / step > kMaxReferencePoints)
-        throw InputError({option, 0, 0, ""},
-                         num(step) + " m over the reference's " + num(span) +
-                             " m of MD gives more than " + num(kMaxReferencePoints) +
-                             " reference points; use a step of at least " +
-                             num(span / kMaxReferencePoints) + " m");
+        throw InputError({option, 0, 0, ""}, num(step) + " m over the reference's " + num(span) +
+                                                 " m of MD gives more than " +
+                                                 num(kMaxReferencePoints) +
+                                                 " reference points; use a step of at least " +
+                                                 num(span / kMaxReferencePoints) + " m");
 }
 
 std::vector<ClearanceThreshold> clearance_policy(std::vector<ClearanceThreshold> out,
