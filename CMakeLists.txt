@@ -220,6 +220,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/allan_test.cpp
     tests/unit/batch_test.cpp
     tests/unit/calibrate_test.cpp
+    tests/unit/clearance_inputs_test.cpp
     tests/unit/clearance_test.cpp
     tests/unit/cli_golden_test.cpp
     tests/unit/compare_test.cpp
