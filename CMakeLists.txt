@@ -62,6 +62,7 @@ set(EOU_CORE_SOURCES
   src/eou/grid_convergence.cpp
   src/eou/io/atomic_file.cpp
   src/eou/io/binary_log.cpp
+  src/eou/io/clearance_inputs.cpp
   src/eou/io/clearance_shards.cpp
   src/eou/io/compass_ipm.cpp
   src/eou/io/csv_tokenizer.cpp
@@ -219,6 +220,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/allan_test.cpp
     tests/unit/batch_test.cpp
     tests/unit/calibrate_test.cpp
+    tests/unit/clearance_inputs_test.cpp
     tests/unit/clearance_test.cpp
     tests/unit/cli_golden_test.cpp
     tests/unit/compare_test.cpp
