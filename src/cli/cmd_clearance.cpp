@@ -44,7 +44,7 @@ struct ClearanceCliOptions {
     std::string reference_program, offset_program; // a well and its sidetrack
     double k = 3.5, sigma_pa = 0.5, surface_margin = 0.3, step = 0, sf_cutoff = 0;
     std::string scan = "3d", policy, output = "-", format = "csv", shard;
-    bool correlated = false, no_prune = false;
+    bool correlated = false, independent = false, no_prune = false;
     unsigned jobs = 0;
     WellOptions well;
 };
@@ -164,7 +164,16 @@ double meta_number(const Survey &s, const std::string &key, bool required) {
     return x;
 }
 
-// Folders give their *.csv files (sorted); patterns with * ? [ are expanded (sorted).
+// Folders give their *.csv surveys and *.program.yaml (.yml) programs (sorted); patterns with
+// * ? [ are expanded (sorted).
+bool is_offset_file(const std::string &name) {
+    auto ends = [&](const std::string &tail) {
+        return name.size() >= tail.size() &&
+               name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    return ends(".csv") || ends(".program.yaml") || ends(".program.yml");
+}
+
 std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
     namespace fs = std::filesystem;
     std::vector<std::string> out;
@@ -173,11 +182,12 @@ std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
         if (fs::is_directory(a, ec)) {
             std::vector<std::string> files;
             for (const auto &e : fs::directory_iterator(a))
-                if (e.is_regular_file() && e.path().extension() == ".csv")
+                if (e.is_regular_file() && is_offset_file(e.path().filename().string()))
                     files.push_back(e.path().string());
             std::sort(files.begin(), files.end());
             if (files.empty())
-                throw InputError({a, 0, 0, ""}, "folder holds no .csv survey; expected offsets");
+                throw InputError({a, 0, 0, ""}, "folder holds no .csv survey or .program.yaml "
+                                                "program; expected offsets");
             out.insert(out.end(), files.begin(), files.end());
         } else if (a.find_first_of("*?[") != std::string::npos) {
             glob_t g{};
@@ -207,9 +217,11 @@ struct LoadedWell {
 // The one place a survey becomes a ClearanceWell: read, prepare, slot, hole size.
 LoadedWell load_well(const std::string &path, const ToolModel &model, const ClearanceCliOptions &o,
                      const std::string &cli_diameter, const char *diameter_option,
-                     std::istream &stdin_stream) {
+                     std::istream &stdin_stream, const WellParameters *program_well = nullptr) {
     LoadedWell lw;
     io::SurveyReadResult read = io::read_survey_csv_file(path, stdin_stream, o.well.read_options());
+    if (program_well) // the program's well: block, below the survey's metadata
+        read.survey.params.fill_from(*program_well);
     for (auto &w : read.warnings)
         lw.warnings.push_back(w);
     const Survey &s = read.survey;
@@ -327,6 +339,13 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
 int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format format,
                       const ClearanceOptions &co, const std::vector<Threshold> &policy,
                       double stop);
+bool is_program_file(const std::string &path);
+bool same_file(const std::string &a, const std::string &b);
+OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const ClearanceOptions &co,
+                            const std::string &ref_program, const ProgramSpec &ref_spec,
+                            const std::string &off_program, const ProgramSpec &off_spec,
+                            bool named, std::vector<std::string> &rule,
+                            std::vector<std::string> &wells);
 
 int execute(const ClearanceCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
@@ -374,11 +393,90 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     for (const auto &t : policy)
         if (t.name == "stop")
             stop = t.below;
+    if (o.correlated && o.independent)
+        throw InputError({"--independent", 0, 0, ""},
+                         "given with --correlated; expected one sigma combination");
     if (programs)
         return execute_sidetrack(o, ctx, format, co, policy, stop);
 
-    const std::string ref_model_path = o.reference_model.empty() ? o.model : o.reference_model;
-    const std::string off_model_path = o.offset_model.empty() ? o.model : o.offset_model;
+    // A survey program as the reference (docs/clearance.md §1): its survey, and for the survey
+    // offsets its one leg's model; program offsets must be sidetracks of it (§2.3).
+    const bool ref_is_program = is_program_file(o.reference);
+    ProgramSpec ref_spec;
+    std::string reference = o.reference; // the reference survey
+    if (ref_is_program) {
+        ref_spec = read_program_spec(o.reference, {});
+        if (ref_spec.file.survey.empty())
+            throw InputError({o.reference, 0, 0, "survey"},
+                             "no survey: key; expected the reference program to name its survey");
+        if (!o.reference_model.empty())
+            throw InputError({"--reference-model", 0, 0, ""},
+                             "the reference program " + o.reference +
+                                 " names its model; expected no --reference-model");
+        reference = ref_spec.file.survey;
+    }
+    std::vector<std::string> offsets = expand_offsets(o.offsets);
+    std::vector<ProgramSpec> side_spec(offsets.size());
+    std::vector<char> is_side(offsets.size(), 0);
+    std::size_t n_side = 0;
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+        if (!is_program_file(offsets[i]))
+            continue;
+        if (same_file(offsets[i], o.reference))
+            throw InputError({offsets[i], 0, 0, ""}, "offset is the reference program itself");
+        ProgramSpec sp = read_program_spec(offsets[i], {});
+        if (sp.file.parent.empty())
+            throw InputError({offsets[i], 0, 0, "parent"},
+                             "a survey program that is not a sidetrack; expected as an offset a "
+                             "survey CSV (with --offset-model) or a sidetrack program whose "
+                             "parent: is the reference program");
+        if (!ref_is_program || !same_file(sp.file.parent, o.reference))
+            throw InputError(sp.file.parent_where,
+                             "a sidetrack of " + sp.file.parent + ", not of the reference " +
+                                 o.reference +
+                                 "; expected the sidetrack's parent program as --reference (a "
+                                 "sidetrack of another well: give its whole survey as a CSV)");
+        side_spec[i] = std::move(sp);
+        is_side[i] = 1;
+        ++n_side;
+    }
+    const std::size_t n_plain = offsets.size() - n_side;
+    if (n_side > 0) {
+        const std::string &first =
+            offsets[static_cast<std::size_t>(std::find(is_side.begin(), is_side.end(), 1) -
+                                             is_side.begin())];
+        if (!o.shard.empty() || o.step > 0 || o.scan != "3d" || o.sf_cutoff > 0)
+            throw InputError({first, 0, 0, ""},
+                             "a sidetrack of the reference is evaluated at stations in 3-D "
+                             "only; expected no --shard, --step, --scan or --sf-cutoff");
+    }
+    if (n_plain == 0) { // sidetracks of the reference only: no survey offset needs a model
+        if (!o.model.empty() || !o.offset_model.empty())
+            throw InputError({o.model.empty() ? "--offset-model" : "--model", 0, 0, ""},
+                             "every offset is a sidetrack program naming its models; expected "
+                             "no --model (it applies to survey offsets)");
+        std::vector<std::string> rule, wells;
+        std::vector<OffsetResult> results;
+        for (std::size_t i = 0; i < offsets.size(); ++i)
+            results.push_back(sidetrack_pair(o, ctx, co, o.reference, ref_spec, offsets[i],
+                                             side_spec[i], n_side > 1, rule, wells));
+        return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
+    }
+    if (ref_is_program &&
+        (ref_spec.file.legs.size() != 1 || ref_spec.file.tie_on.has_cov ||
+         ref_spec.file.tie_on.north || ref_spec.file.tie_on.east || ref_spec.file.tie_on.tvd))
+        throw InputError({o.reference, 0, 0, "legs"},
+                         "against survey offsets the reference program must be one leg without "
+                         "a tie_on: block (one model over the whole survey); expected its survey "
+                         "as --reference with --reference-model, or only its sidetracks as "
+                         "offsets");
+    const std::string ref_model_path = ref_is_program         ? ref_spec.file.legs[0].model
+                                       : o.reference_model.empty() ? o.model
+                                                                   : o.reference_model;
+    const std::string off_model_path = !o.offset_model.empty() ? o.offset_model
+                                       : !o.model.empty()      ? o.model
+                                       : ref_is_program        ? ref_model_path
+                                                               : std::string();
     if (ref_model_path.empty() || off_model_path.empty())
         throw InputError({"--model", 0, 0, ""},
                          "no error model: give --model, or --reference-model and --offset-model");
@@ -394,7 +492,6 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         off_model = off_model_own.get();
     }
 
-    std::vector<std::string> offsets = expand_offsets(o.offsets);
     // --shard I/N: the I-th of N contiguous parts of the (sorted, expanded) offset list, so the
     // rows of shards 1..N concatenated are the rows of one run over all offsets.
     std::string shard_note;
@@ -421,8 +518,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         offsets = std::vector<std::string>(offsets.begin() + static_cast<std::ptrdiff_t>(a),
                                            offsets.begin() + static_cast<std::ptrdiff_t>(b));
     }
-    LoadedWell ref =
-        load_well(o.reference, ref_model, o, o.reference_diameter, "--reference-diameter", ctx.in);
+    LoadedWell ref = load_well(reference, ref_model, o, o.reference_diameter,
+                               "--reference-diameter", ctx.in,
+                               ref_is_program ? &ref_spec.file.well : nullptr);
     for (const auto &w : ref.warnings)
         ctx.warn(w);
     std::ifstream no_stdin;
@@ -430,7 +528,7 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         if (path == "-")
             throw InputError({"--offset", 0, 0, ""}, "offsets cannot come from stdin");
         std::error_code ec;
-        if (o.reference != "-" && std::filesystem::equivalent(path, o.reference, ec))
+        if (reference != "-" && std::filesystem::equivalent(path, reference, ec))
             throw InputError({path, 0, 0, ""}, "offset is the reference survey itself");
     }
 
@@ -454,6 +552,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     const unsigned threads =
         o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
     parallel_for(offsets.size(), threads, [&](std::size_t i) {
+        if (is_side[i])
+            return;
         LoadedWell off =
             load_well(offsets[i], *off_model, o, o.offset_diameter, "--offset-diameter", no_stdin);
         OffsetResult &r = results[i];
@@ -473,12 +573,12 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
             }
             if (same)
                 throw InputError({offsets[i], 0, 0, ""},
-                                 "offset is identical to the reference " + o.reference +
+                                 "offset is identical to the reference " + reference +
                                      " (same stations and slot); expected a different well");
         }
         if (b.md(b.size() - 1) < a.md(0) || b.md(0) > a.md(a.size() - 1))
             throw InputError({offsets[i], 0, 0, ""}, "no common depth with the reference " +
-                                                         o.reference + ": MD " + num(b.md(0), 6) +
+                                                         reference + ": MD " + num(b.md(0), 6) +
                                                          "-" + num(b.md(b.size() - 1), 6) +
                                                          " m against " + num(a.md(0), 6) + "-" +
                                                          num(a.md(a.size() - 1), 6) + " m");
@@ -494,14 +594,21 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                      : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
         "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
         "were a station inserted there; offset path by minimum curvature"};
-    std::vector<std::string> wells = {"reference: " + o.reference + ", model " +
+    const std::string ref_name =
+        ref_is_program ? o.reference + " (program; survey " + reference + ")" : o.reference;
+    std::vector<std::string> wells = {"reference: " + ref_name + ", model " +
                                       ref_model.info.short_name + " (" + ref_model_path +
                                       ", sha256 " + model_hash(ref_model) + "), hole radius " +
                                       num(ref.well->hole_radius(), 6) + " m"};
     if (!shard_note.empty())
         wells.push_back(shard_note);
     wells.push_back("offset model: " + off_model->info.short_name + " (" + off_model_path +
-                    ", sha256 " + model_hash(*off_model) + ")");
+                    ", sha256 " + model_hash(*off_model) + ")" +
+                    (n_side > 0 ? " for the survey offsets" : ""));
+    for (std::size_t i = 0; i < offsets.size(); ++i)
+        if (is_side[i])
+            results[i] = sidetrack_pair(o, ctx, co, o.reference, ref_spec, offsets[i],
+                                        side_spec[i], true, rule, wells);
     return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
 }
 
@@ -533,31 +640,49 @@ double hole_diameter(const Survey &s, const std::string &path, const std::string
     return *d;
 }
 
-// A well (reference program) and its sidetrack (offset program, parent: the reference):
-// stations only, with SharedWellPair's relative covariance under --correlated
-// (docs/clearance.md §2.3).
-int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format format,
-                      const ClearanceOptions &co, const std::vector<Threshold> &policy,
-                      double stop) {
-    if (!o.model.empty() || !o.reference_model.empty() || !o.offset_model.empty())
-        throw InputError({"--model", 0, 0, ""},
-                         "the programs name their models; expected no --model with "
-                         "--reference-program");
-    if (!o.shard.empty() || o.step > 0 || o.scan != "3d" || o.sf_cutoff > 0)
-        throw InputError({"--reference-program", 0, 0, ""},
-                         "a well and its sidetrack are evaluated at stations in 3-D only; "
-                         "expected no --shard, --step, --scan or --sf-cutoff");
-    const ProgramSpec ref_spec = read_program_spec(o.reference_program, {});
-    const ProgramSpec off_spec = read_program_spec(o.offset_program, {});
-    namespace fs = std::filesystem;
+// A program file (docs/survey-program.md §3) rather than a survey: a .yaml/.yml name, or a
+// first line (after blank and '#' lines) that starts with "program_format:".
+bool is_program_file(const std::string &path) {
+    if (path == "-")
+        return false;
+    const std::string ext = std::filesystem::path(path).extension().string();
+    if (ext == ".yaml" || ext == ".yml")
+        return true;
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        const auto first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#')
+            continue;
+        return line.compare(first, 15, "program_format:") == 0;
+    }
+    return false;
+}
+
+bool same_file(const std::string &a, const std::string &b) {
     std::error_code ec;
-    if (off_spec.file.parent.empty() ||
-        !fs::equivalent(off_spec.file.parent, o.reference_program, ec))
-        throw InputError({o.offset_program, 0, 0, "parent"},
-                         "not a sidetrack of the reference program " + o.reference_program +
-                             "; expected 'parent:' naming it");
+    return !a.empty() && !b.empty() && std::filesystem::equivalent(a, b, ec);
+}
+
+// How σ_S is combined for a well and its sidetrack (docs/clearance.md §2.3).
+enum class PairSigma { DeepestCommonPoint, Independent, Shared };
+
+PairSigma pair_sigma(const ClearanceCliOptions &o) {
+    return o.correlated ? PairSigma::Shared
+           : o.independent ? PairSigma::Independent
+                           : PairSigma::DeepestCommonPoint;
+}
+
+// One well (reference program) and its sidetrack (offset program, parent: the reference):
+// stations only; σ_S by the deepest common point (default), as independent wells, or with the
+// shared sources removed (SharedWellPair). `rule` and `wells` receive the header lines.
+OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const ClearanceOptions &co,
+                            const std::string &ref_program, const ProgramSpec &ref_spec,
+                            const std::string &off_program, const ProgramSpec &off_spec,
+                            bool named, std::vector<std::string> &rule,
+                            std::vector<std::string> &wells) {
     if (!ref_spec.file.parent.empty())
-        throw InputError({o.reference_program, 0, 0, "parent"},
+        throw InputError({ref_program, 0, 0, "parent"},
                          "the reference is itself a sidetrack; expected the well the offset "
                          "kicks off from to start at its own tie-on");
     for (const ProgramSpec *p : {&ref_spec, &off_spec})
@@ -579,36 +704,93 @@ int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format for
     const double off_d = hole_diameter(off.well.survey, off_spec.file.survey, o.offset_diameter,
                                        "--offset-diameter");
     const std::size_t m = off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
-    if (m < 1)
-        throw InputError(off_spec.file.kop_where,
-                         "the kick-off is above the parent's first station below its tie-on; "
-                         "expected a KOP at or below it");
+    const double kop_md = off.well.survey.md[off.well.kop_index];
     RunSettings rs;
     rs.cli = o.well.parameters();
     rs.propagation.time = o.well.time_base();
-    const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
-    std::vector<OffsetResult> results(1);
-    OffsetResult &r = results[0];
-    r.pair.rows = shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d, o.correlated, co);
+    OffsetResult r;
+    const PairSigma mode = pair_sigma(o);
+    if (mode == PairSigma::DeepestCommonPoint) {
+        const KickOffPair kp = deepest_common_point(ref_tools, ref_survey, off.well, rs);
+        for (const auto &w : kp.warnings)
+            ctx.warn(w);
+        r.pair.rows =
+            station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, 0.5 * ref_d, 0.5 * off_d, {}, co);
+    } else {
+        if (m < 1)
+            throw InputError(off_spec.file.kop_where,
+                             "the kick-off is above the parent's first station below its tie-on; "
+                             "expected a KOP at or below it");
+        const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
+        r.pair.rows = shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d,
+                                       mode == PairSigma::Shared, co);
+    }
     r.radius = 0.5 * off_d;
+    r.stations = off.well.survey.size();
     for (std::size_t i = 0; i < r.pair.rows.size(); ++i)
         if (r.pair.rows[i].sf < r.pair.rows[r.pair.min_row].sf)
             r.pair.min_row = i;
-    const std::vector<std::string> rule = {
-        o.correlated ? "sigma combination: shared sources removed, sigma_S^2 = u' C_rel u, C_rel = "
-                       "C_ref + C_off - (X + X'), X = sum over the sources the well and its "
-                       "sidetrack share (tie-on, W, G, S of the shared tool runs, random errors of "
-                       "the shared stations) of v_ref v_off'"
-                     : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2 "
-                       "(the sources shared above the kick-off counted twice)",
-        "covariance: 1 sigma NEV; a well and its sidetrack: reference stations at and below the "
-        "last shared station against the nearest offset station (stations only)"};
-    const std::vector<std::string> wells = {
-        "reference: " + o.reference_program + " (survey " + ref_spec.file.survey +
-            "), hole radius " + num(0.5 * ref_d, 6) + " m",
-        "offset: " + o.offset_program + ", sidetrack of the reference at MD " +
-            num(off.well.survey.md[off.well.kop_index], 8) + " m; last shared station MD " +
-            num(ref_survey.md[m], 8) + " m"};
+    const std::string who = named ? " (sidetrack " + off_program + ")" : "";
+    switch (mode) {
+    case PairSigma::DeepestCommonPoint:
+        rule.push_back("sigma combination" + who +
+                       ": deepest common point, both wells' covariance zero at the kick-off "
+                       "and propagated from there (each well below it as if tied on at the "
+                       "kick-off with zero covariance); sigma_S^2 = PCR_ref^2 + PCR_off^2");
+        rule.push_back("covariance" + who +
+                       ": 1 sigma NEV from the kick-off; the kick-off and the reference "
+                       "stations below it against the nearest offset station at or below the "
+                       "kick-off (stations only)");
+        break;
+    case PairSigma::Independent:
+        rule.push_back("sigma combination" + who +
+                       ": independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2 (the sources "
+                       "shared above the kick-off counted twice)");
+        break;
+    case PairSigma::Shared:
+        rule.push_back("sigma combination" + who +
+                       ": shared sources removed, sigma_S^2 = u' C_rel u, C_rel = C_ref + C_off "
+                       "- (X + X'), X = sum over the sources the well and its sidetrack share "
+                       "(tie-on, W, G, S of the shared tool runs, random errors of the shared "
+                       "stations) of v_ref v_off'");
+        break;
+    }
+    if (mode != PairSigma::DeepestCommonPoint)
+        rule.push_back("covariance" + who +
+                       ": 1 sigma NEV; a well and its sidetrack: reference stations at and below "
+                       "the last shared station against the nearest offset station (stations "
+                       "only)");
+    if (wells.empty())
+        wells.push_back("reference: " + ref_program + " (survey " + ref_spec.file.survey +
+                        "), hole radius " + num(0.5 * ref_d, 6) + " m");
+    wells.push_back("offset: " + off_program + ", sidetrack of the reference at MD " +
+                    num(kop_md, 8) + " m; last shared station MD " + num(ref_survey.md[m], 8) +
+                    " m");
+    return r;
+}
+
+// --reference-program P --offset-program S: a well and its sidetrack alone.
+int execute_sidetrack(const ClearanceCliOptions &o, Context &ctx, io::Format format,
+                      const ClearanceOptions &co, const std::vector<Threshold> &policy,
+                      double stop) {
+    if (!o.model.empty() || !o.reference_model.empty() || !o.offset_model.empty())
+        throw InputError({"--model", 0, 0, ""},
+                         "the programs name their models; expected no --model with "
+                         "--reference-program");
+    if (!o.shard.empty() || o.step > 0 || o.scan != "3d" || o.sf_cutoff > 0)
+        throw InputError({"--reference-program", 0, 0, ""},
+                         "a well and its sidetrack are evaluated at stations in 3-D only; "
+                         "expected no --shard, --step, --scan or --sf-cutoff");
+    const ProgramSpec ref_spec = read_program_spec(o.reference_program, {});
+    const ProgramSpec off_spec = read_program_spec(o.offset_program, {});
+    if (!same_file(off_spec.file.parent, o.reference_program))
+        throw InputError({o.offset_program, 0, 0, "parent"},
+                         "not a sidetrack of the reference program " + o.reference_program +
+                             "; expected 'parent:' naming it");
+    std::vector<std::string> rule, wells;
+    std::vector<OffsetResult> results;
+    results.push_back(sidetrack_pair(o, ctx, co, o.reference_program, ref_spec, o.offset_program,
+                                     off_spec, false, rule, wells));
     return write_clearance(o, ctx, format, rule, wells, {o.offset_program}, results, policy, stop);
 }
 
@@ -653,10 +835,11 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
         "Separation factor between a reference well and its offsets (ISCWSA separation rule); "
         "exit 1 if any SF is below the policy's stop threshold");
     cmd->add_option("--reference", o->reference,
-                    "Reference survey CSV (- for stdin); required unless --reference-program");
-    cmd->add_option(
-        "--offset", o->offsets,
-        "Offset survey CSV, folder of CSVs or glob (repeatable); required unless --offset-program");
+                    "Reference survey CSV (- for stdin) or survey program (YAML); required "
+                    "unless --reference-program");
+    cmd->add_option("--offset", o->offsets,
+                    "Offset survey CSV, sidetrack program (YAML, parent: the reference "
+                    "program), folder or glob (repeatable); required unless --offset-program");
     cmd->add_option("--model,-m", o->model, "Error model of every well (YAML, ISCWSA JSON, .IPM)");
     cmd->add_option("--reference-model", o->reference_model, "Error model of the reference");
     cmd->add_option("--reference-program", o->reference_program,
@@ -684,7 +867,12 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
                     "Also evaluate the reference every STEP m of MD (0: stations)")
         ->capture_default_str();
     cmd->add_flag("--correlated", o->correlated,
-                  "Remove shared global (G) error terms from sigma_S (default: independent wells)");
+                  "Remove shared error sources from sigma_S: global (G) terms, or for a "
+                  "sidetrack every source above its kick-off (default: independent wells; a "
+                  "sidetrack: deepest common point)");
+    cmd->add_flag("--independent", o->independent,
+                  "A sidetrack of the reference as an independent well (default: deepest "
+                  "common point, both covariances zero at the kick-off)");
     cmd->add_option("--policy", o->policy,
                     "Thresholds file, lines 'name: SF' (default: stop 1.0, caution 1.5)");
     cmd->add_option("--sf-cutoff", o->sf_cutoff,

@@ -808,12 +808,10 @@ ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoin
     return pair;
 }
 
-std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec3 &slot,
-                                           double radius_a, double radius_b, bool shared,
-                                           const ClearanceOptions &o) {
-    const auto &ra = pair.rows_a();
-    const auto &rb = pair.rows_b();
-    const std::size_t m = pair.last_shared();
+std::vector<ClearanceRow> station_pair_rows(const std::vector<StationRow> &ra, std::size_t first_a,
+                                            const std::vector<StationRow> &rb, std::size_t first_b,
+                                            const Vec3 &slot, double radius_a, double radius_b,
+                                            const StationSigma &sigma2, const ClearanceOptions &o) {
     auto pos = [&](const StationRow &r) {
         return Vec3{slot[0] + r.north, slot[1] + r.east, slot[2] + r.tvd};
     };
@@ -822,11 +820,11 @@ std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec
         return dot(d, d);
     };
     std::vector<ClearanceRow> rows;
-    if (m >= ra.size() || m >= rb.size())
+    if (first_a >= ra.size() || first_b >= rb.size())
         return rows;
-    rows.reserve(ra.size() - m);
-    std::size_t q = m;
-    for (std::size_t pi = m; pi < ra.size(); ++pi) {
+    rows.reserve(ra.size() - first_a);
+    std::size_t q = first_b;
+    for (std::size_t pi = first_a; pi < ra.size(); ++pi) {
         const StationRow &a = ra[pi];
         const Vec3 p = pos(a);
         // Walk from the previous q to the nearest local minimum of the distance.
@@ -836,7 +834,7 @@ std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec
             if (q + 1 < rb.size() && dist2(p, q + 1) < best) {
                 best = dist2(p, ++q);
                 moved = true;
-            } else if (q > m && dist2(p, q - 1) < best) {
+            } else if (q > first_b && dist2(p, q - 1) < best) {
                 best = dist2(p, --q);
                 moved = true;
             }
@@ -867,13 +865,26 @@ std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec
         const double vb = std::max(0.0, quad(b.cov, u));
         row.ref_pcr = std::sqrt(va);
         row.offset_pcr = std::sqrt(vb);
-        const double s2 = shared ? quad(pair.relative(pi, q), u) : va + vb;
+        const double s2 = sigma2 ? sigma2(pi, q, u) : va + vb;
         row.sigma_s = std::sqrt(std::max(0.0, s2));
         row.calc_hole = radius_a + radius_b;
         separation_rule(row, o);
         rows.push_back(row);
     }
     return rows;
+}
+
+std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec3 &slot,
+                                           double radius_a, double radius_b, bool shared,
+                                           const ClearanceOptions &o) {
+    const std::size_t m = pair.last_shared();
+    StationSigma sigma2;
+    if (shared)
+        sigma2 = [&pair](std::size_t p, std::size_t q, const Vec3 &u) {
+            return quad(pair.relative(p, q), u);
+        };
+    return station_pair_rows(pair.rows_a(), m, pair.rows_b(), m, slot, radius_a, radius_b, sigma2,
+                             o);
 }
 
 } // namespace eou

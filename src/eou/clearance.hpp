@@ -17,10 +17,12 @@
 
 #include "eou/model.hpp"
 #include "eou/propagate.hpp"
+#include "eou/station_row.hpp"
 #include "eou/well.hpp"
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -182,6 +184,16 @@ ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoin
                             const std::vector<Cov6> &ref_cov,
                             const std::vector<std::vector<Vec3>> &ref_g, const ClearanceWell &off,
                             const ClearanceOptions &o);
+
+// Rows at stations: each station p >= first_a of A (the reference) against the station
+// q >= first_b of B nearest to it in 3-D (a walk from the previous row's q to the nearest
+// local minimum: O(stations)). Positions are the rows' plus `slot`; PCRs from the rows'
+// covariances; σ_S² = sigma2(p, q, u), or PCR_A² + PCR_B² when sigma2 is empty.
+using StationSigma = std::function<double(std::size_t p, std::size_t q, const Vec3 &u)>;
+std::vector<ClearanceRow> station_pair_rows(const std::vector<StationRow> &ra, std::size_t first_a,
+                                            const std::vector<StationRow> &rb, std::size_t first_b,
+                                            const Vec3 &slot, double radius_a, double radius_b,
+                                            const StationSigma &sigma2, const ClearanceOptions &o);
 
 // A well and its sidetrack, sharing stations 0..m (SharedWellPair, docs/clearance.md §2.3):
 // one row per station p of well A (the reference) at or below m, against the station q of B

@@ -282,4 +282,88 @@ Cov6 SharedWellPair::relative(std::size_t p, std::size_t q) const {
             ca.ev + cb.ev - (x[5] + x[7])};
 }
 
+WellFromKop well_from_kop(const WellTools& tools, const Survey& s, double kop, double inc,
+                          double azi, double t, const StationRow& tie) {
+    WellFromKop w;
+    Survey& k = w.survey;
+    k.source = s.source;
+    k.azimuth_reference = s.azimuth_reference;
+    k.params = s.params;
+    k.metadata = s.metadata;
+    const bool time = !s.time_s.empty();
+    auto add = [&](double md, double i, double a, double ts, int line) {
+        k.md.push_back(md);
+        k.inc.push_back(i);
+        k.azi.push_back(a);
+        if (time) k.time_s.push_back(ts);
+        k.line.push_back(line);
+    };
+    add(kop, inc, azi, t, 0);
+    for (std::size_t j = 0; j < s.size(); ++j)
+        if (s.md[j] > kop) add(s.md[j], s.inc[j], s.azi[j], time ? s.time_s[j] : 0.0, s.line_of(j));
+    w.tools = tools;
+    w.tools.legs.clear();
+    // A leg keeps the stations it measured: station k >= 1 belongs to the first leg whose
+    // to_md >= MD_k, so a leg without any of the stations below the KOP is left out.
+    std::size_t next = 1;
+    for (const ToolLeg& l : tools.legs) {
+        std::size_t n = 0;
+        while (next < k.size() && k.md[next] <= l.to_md) {
+            ++next;
+            ++n;
+        }
+        if (n > 0) w.tools.legs.push_back(l);
+    }
+    if (w.tools.legs.empty()) w.tools.legs.push_back(tools.legs.back());
+    w.tools.tie_on = TieOn{};
+    w.tools.tie_on.north = tie.north;
+    w.tools.tie_on.east = tie.east;
+    w.tools.tie_on.tvd = tie.tvd;
+    return w;
+}
+
+KickOffPair deepest_common_point(const WellTools& parent_tools, const Survey& parent,
+                                 const SidetrackWell& side, const RunSettings& settings) {
+    KickOffPair p;
+    const Survey& b = side.survey;
+    const std::size_t kb = side.kop_index;
+    p.kop_md = b.md[kb];
+    const WellResult full_a = run_well(parent_tools, parent, settings);
+    const WellResult full_b = run_well(side.tools, b, settings);
+    const StationRow& kop = full_b.rows[kb];
+    const double t = b.time_s.empty() ? 0.0 : b.time_s[kb];
+    const WellFromKop a0 = well_from_kop(parent_tools, parent, p.kop_md, b.inc[kb], b.azi[kb], t, kop);
+    const WellFromKop b0 = well_from_kop(side.tools, b, p.kop_md, b.inc[kb], b.azi[kb], t, kop);
+    if (a0.survey.size() < 2)
+        throw InputError({parent.source, 0, 0, "md"},
+                         "the reference has no station below the kick-off (MD " + md_text(p.kop_md) +
+                             "); expected the parent to continue below its sidetrack's KOP");
+    const WellResult from_a = run_well(a0.tools, a0.survey, settings);
+    const WellResult from_b = run_well(b0.tools, b0.survey, settings);
+    for (const WellResult* r : {&full_a, &full_b, &from_a, &from_b})
+        p.warnings.insert(p.warnings.end(), r->warnings.begin(), r->warnings.end());
+    // Positions of the full wells, covariances of the runs from the KOP.
+    auto merge = [&](const std::vector<StationRow>& full, std::size_t first,
+                     const std::vector<StationRow>& from, std::vector<StationRow>& out) {
+        out.reserve(from.size());
+        out.push_back(from[0]);
+        const StationRow& k0 = full_b.rows[kb];
+        out[0].north = k0.north;
+        out[0].east = k0.east;
+        out[0].tvd = k0.tvd;
+        for (std::size_t j = 1; j < from.size(); ++j) {
+            StationRow r = full[first + j - 1];
+            if (r.md != from[j].md) throw InternalError("deepest_common_point: stations out of step");
+            r.cov = from[j].cov;
+            r.k_sigma = from[j].k_sigma;
+            out.push_back(r);
+        }
+    };
+    std::size_t first_a = 0;
+    while (first_a < full_a.rows.size() && full_a.rows[first_a].md <= p.kop_md) ++first_a;
+    merge(full_a.rows, first_a, from_a.rows, p.rows_a);
+    merge(full_b.rows, kb + 1, from_b.rows, p.rows_b);
+    return p;
+}
+
 } // namespace eou

@@ -62,4 +62,32 @@ private:
     std::array<double, 9> rr_{}, rs_{}, sr_{}, ss_{}; // Σ a bᵀ at station m: e_A e_B, e_A e*, e* e_B, e* e*
 };
 
+// The "deepest common point" practice of the ISCWSA standard clearance set for a well and its
+// sidetrack (docs/clearance.md §2.3): both wells' uncertainty is zero at the kick-off point and
+// propagated from there, i.e. each well below the KOP is run as if it were tied on at the KOP
+// with zero covariance (its direction there, its MD and TVD; the legs that measured its
+// stations below the KOP). `parent` is well A (the reference), `side` its sidetrack B from
+// make_sidetrack(parent, parent_tools, ...). rows_a: the KOP (a parent station or the point of
+// its minimum-curvature arc), then A's stations below it; rows_b: the KOP, then B's own
+// stations. Positions are those of the full wells (relative to their common tie-on; the KOP
+// row's is B's KOP station), covariances those of the runs from the KOP (zero at the KOP).
+struct KickOffPair {
+    std::vector<StationRow> rows_a, rows_b;
+    double kop_md = 0;
+    std::vector<std::string> warnings; // of the four runs, in order
+};
+KickOffPair deepest_common_point(const WellTools& parent_tools, const Survey& parent,
+                                 const SidetrackWell& side, const RunSettings& settings);
+
+// The well of `s` from MD `kop` down, as deepest_common_point runs it: station 0 the KOP (MD
+// kop, direction (inc, azi), time `t`), then the stations of `s` below the KOP; the tools of
+// `tools` without the legs that measure none of those stations, tied on at `tie` (position)
+// with zero covariance.
+struct WellFromKop {
+    Survey survey;
+    WellTools tools;
+};
+WellFromKop well_from_kop(const WellTools& tools, const Survey& s, double kop, double inc,
+                          double azi, double t, const StationRow& tie);
+
 } // namespace eou

@@ -6,6 +6,7 @@
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/survey_csv.hpp"
+#include "eou/io/table.hpp"
 #include "eou/run.hpp"
 #include "eou/sidetrack.hpp"
 #include "eou/units.hpp"
@@ -589,8 +590,10 @@ TEST(ClearanceSidetrack, ThroughTheCli) {
                                            dir + "st1.program.yaml"};
     auto correlated_args = base;
     correlated_args.push_back("--correlated");
+    auto independent_args = base;
+    independent_args.push_back("--independent");
     const auto corr = run_cli(correlated_args);
-    const auto indep = run_cli(base);
+    const auto indep = run_cli(independent_args);
     // SF < 1 at the kick-off: exit 1.
     ASSERT_EQ(corr.exit_code, 1) << corr.err;
     ASSERT_EQ(indep.exit_code, 1) << indep.err;
@@ -628,6 +631,296 @@ std::string write_survey(const std::string &name, const std::string &meta,
     const std::string path = eou::test::scratch_dir() + name;
     eou::test::write_file(path, meta + "md,inc,azi\n" + rows);
     return path;
+}
+
+// Deepest common point (docs/clearance.md §2.3), closed form: a vertical parent and XYM3/XYM4
+// (0.1°, systematic). Tied on at the KOP D_0 = 900 m with zero covariance, a vertical well
+// moves by the singular vectors per metre and the sum telescopes (as in
+// ClearanceClosedForm.ParallelVerticalWells) to e_K = σ (D_K − (D_0 + D_1)/2) north and east,
+// D_1 = 930 m: C_nn = C_ee = σ² (D − 915 m)² at the parent's vertical stations below the KOP,
+// zero at the KOP itself, whatever the 900 m above it contributed in the full run. The KOP row
+// is one point of both wells: D = 0, σ_S = 0, SF = −(R_A + R_B + S_m)/(k σ_pa).
+TEST(ClearanceSidetrack, DeepestCommonPointClosedForm) {
+    const ToolModel model = model_from(kXym34);
+    Survey parent, own;
+    parent.source = "parent";
+    own.source = "sidetrack";
+    for (double md = 0; md <= 1200 + 1e-9; md += 30) {
+        parent.md.push_back(md);
+        parent.inc.push_back(0.0);
+        parent.azi.push_back(0.0);
+    }
+    for (int k = 1; k <= 10; ++k) {
+        own.md.push_back(900.0 + 30.0 * k);
+        own.inc.push_back(3.0 * k * kDeg);
+        own.azi.push_back(90.0 * kDeg);
+    }
+    const WellTools tools(model);
+    const SidetrackWell side = make_sidetrack(parent, tools, 900.0, own, tools, {});
+    const KickOffPair kp = deepest_common_point(tools, parent, side, RunSettings{});
+    ASSERT_EQ(kp.rows_a.size(), 11u); // the KOP and 930..1200
+    ASSERT_EQ(kp.rows_b.size(), 11u);
+    const double sigma = 0.1 * kDeg;
+    const WellResult full = run_well(tools, parent, RunSettings{});
+    for (std::size_t j = 0; j < kp.rows_a.size(); ++j) {
+        const StationRow &r = kp.rows_a[j];
+        const double md = 900.0 + 30.0 * double(j);
+        ASSERT_DOUBLE_EQ(r.md, md);
+        const double want = j == 0 ? 0.0 : std::pow(sigma * (md - 915.0), 2);
+        EXPECT_NEAR(r.cov.nn, want, 1e-15 + 1e-12 * want) << md;
+        EXPECT_NEAR(r.cov.ee, want, 1e-15 + 1e-12 * want) << md;
+        EXPECT_NEAR(r.cov.vv, 0.0, 1e-15) << md;
+        EXPECT_NEAR(r.cov.ne, 0.0, 1e-15) << md;
+        // Positions are the full well's.
+        EXPECT_EQ(r.tvd, full.rows[30 + j].tvd) << md;
+        EXPECT_EQ(r.north, full.rows[30 + j].north) << md;
+    }
+    EXPECT_EQ(kp.rows_b[0].cov.nn, 0.0);
+    EXPECT_EQ(kp.rows_b[0].cov.ee, 0.0);
+    EXPECT_GT(full.rows[30].cov.nn, 1e-3); // the run from the surface has 900 m of error there
+    ClearanceOptions o;
+    const double ra = 0.4572, rb = 0.3048;
+    const auto rows = station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, {0, 0, 0}, ra, rb, {}, o);
+    ASSERT_EQ(rows.size(), 11u);
+    EXPECT_EQ(rows[0].distance, 0.0);
+    EXPECT_EQ(rows[0].sigma_s, 0.0);
+    EXPECT_NEAR(rows[0].sf, -(ra + rb + o.surface_margin) / (o.k * o.sigma_pa), 1e-12);
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        // The reference is vertical: its PCR is the horizontal part of u times σ (D − 915).
+        const double dh = std::hypot(rows[i].offset_north - rows[i].ref_north,
+                                     rows[i].offset_east - rows[i].ref_east);
+        const double want = sigma * (rows[i].ref_md - 915.0) * dh / rows[i].distance;
+        EXPECT_NEAR(rows[i].ref_pcr, want, 1e-12) << rows[i].ref_md;
+        EXPECT_GT(rows[i].distance, 0.0);
+    }
+}
+
+// A KOP between two parent stations: the first row is the KOP itself (the point of the
+// parent's arc), both covariances zero there; below it each well's covariance is that of a
+// one-well run of the hand-built survey "KOP, then the well's stations below it" tied on at the
+// KOP with zero covariance (Rev 4 clearance-set model; exact up to rounding).
+TEST(ClearanceSidetrack, DeepestCommonPointAtAnInterpolatedKop) {
+    const ToolModel model = io::load_model_file(source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml"));
+    std::ifstream none;
+    const Survey parent =
+        io::read_survey_csv_file(source_path(kData + "surveys/reference-well.csv"), none, {}).survey;
+    const Survey own =
+        io::read_survey_csv_file(source_path(kData + "programs/sidetrack.csv"), none, {}).survey;
+    const WellTools tools(model);
+    const double kop = 1005.0; // between the parent stations 990 and 1020 (building there)
+    const SidetrackWell side = make_sidetrack(parent, tools, kop, own, tools, {});
+    ASSERT_TRUE(side.kop_interpolated);
+    const KickOffPair kp = deepest_common_point(tools, parent, side, RunSettings{});
+    ASSERT_EQ(kp.rows_a[0].md, kop);
+    ASSERT_EQ(kp.rows_b[0].md, kop);
+    EXPECT_EQ(kp.rows_a[0].north, kp.rows_b[0].north);
+    EXPECT_EQ(kp.rows_a[0].tvd, kp.rows_b[0].tvd);
+    EXPECT_EQ(kp.rows_a[1].md, 1020.0);
+    EXPECT_EQ(kp.rows_b[1].md, 1020.0); // the sidetrack's own station 1020 is below 1005
+    auto by_hand = [&](const Survey &s) {
+        Survey h;
+        h.source = "by-hand";
+        h.params = s.params;
+        h.params.fill_from(parent.params); // the sidetrack's well parameters are its parent's
+        h.azimuth_reference = s.azimuth_reference;
+        h.md.push_back(kop);
+        h.inc.push_back(side.survey.inc[side.kop_index]);
+        h.azi.push_back(side.survey.azi[side.kop_index]);
+        for (std::size_t j = 0; j < s.size(); ++j)
+            if (s.md[j] > kop) {
+                h.md.push_back(s.md[j]);
+                h.inc.push_back(s.inc[j]);
+                h.azi.push_back(s.azi[j]);
+            }
+        WellTools t(model);
+        t.tie_on.tvd = kp.rows_b[0].tvd;
+        return run_well(t, h, RunSettings{});
+    };
+    const WellResult ha = by_hand(parent), hb = by_hand(own);
+    ASSERT_EQ(ha.rows.size(), kp.rows_a.size());
+    ASSERT_EQ(hb.rows.size(), kp.rows_b.size());
+    for (const auto &[got, want] : {std::pair{&kp.rows_a, &ha.rows}, std::pair{&kp.rows_b, &hb.rows}})
+        for (std::size_t j = 0; j < want->size(); ++j) {
+            EXPECT_EQ((*got)[j].md, (*want)[j].md);
+            expect_cov_near((*got)[j].cov, (*want)[j].cov, 1e-12,
+                            "MD " + std::to_string((*want)[j].md));
+            EXPECT_NEAR((*got)[j].tvd, (*want)[j].tvd, 1e-9);
+        }
+    EXPECT_EQ(kp.rows_a[0].cov.nn, 0.0);
+    EXPECT_GT(kp.rows_a.back().cov.nn + kp.rows_a.back().cov.ee, 1.0);
+}
+
+// The standard set's held-back sidetrack as it will be run (tests/data/clearance/README.md):
+// `--reference reference.program.yaml --offset sidetrack.program.yaml` (kick-off at 900 m).
+// The default is the deepest common point; its PCRs are those `eou run` gives the hand-built
+// surveys "900 m, then the well's stations below it" (tied on at 900 m with zero covariance),
+// to the printed digits. Same rows as --reference-program/--offset-program; --independent and
+// --correlated are named in the header and give other σ_S.
+TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
+    const std::string dir = source_path(kData + "programs/");
+    const std::string model = source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml");
+    const auto r = run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset",
+                            dir + "sidetrack.program.yaml"});
+    ASSERT_EQ(r.exit_code, 1) << r.err; // the KOP row: D = 0
+    EXPECT_NE(r.out.find("sigma combination: deepest common point"), std::string::npos) << r.out;
+    const auto old = run_cli({"clearance", "--reference-program", dir + "reference.program.yaml",
+                              "--offset-program", dir + "sidetrack.program.yaml"});
+    ASSERT_EQ(old.exit_code, 1) << old.err;
+    auto rows_of = [](const std::string &text) {
+        std::string out;
+        std::istringstream in(text);
+        for (std::string line; std::getline(in, line);)
+            if (!line.empty() && line[0] != '#' && line.find(".yaml,") != std::string::npos)
+                out += line.substr(line.find(".yaml,")) + "\n";
+        return out;
+    };
+    EXPECT_EQ(rows_of(r.out), rows_of(old.out));
+    const CsvTable t = parse_csv_text(r.out);
+    ASSERT_GT(t.rows.size(), 40u);
+    EXPECT_EQ(cell(t, 0, "ref_md"), 900.0);
+    EXPECT_EQ(cell(t, 0, "offset_md"), 900.0);
+    EXPECT_EQ(cell(t, 0, "cc_distance"), 0.0);
+    EXPECT_EQ(cell(t, 0, "ref_pcr"), 0.0);
+    EXPECT_EQ(cell(t, 0, "offset_pcr"), 0.0);
+    const double hole = (36 + 24) * 0.0254 / 2;
+    EXPECT_NEAR(cell(t, 0, "sf"), -(hole + 0.3) / (3.5 * 0.5), 1e-9);
+
+    // eou run on the hand-built surveys from the KOP.
+    const std::string params = "# azimuth_reference: grid\n# convergence_deg: 0\n# declination_deg: "
+                               "0\n# dip_deg: 70\n# btotal_nt: 50000\n# gravity_mps2: 9.80665\n# "
+                               "latitude_deg: 60\n";
+    auto from_kop = [&](const std::string &name, const std::string &src) {
+        std::ifstream none;
+        const Survey s = io::read_survey_csv_file(src, none, {}).survey;
+        std::string body = "900,0,0\n";
+        for (std::size_t j = 0; j < s.size(); ++j)
+            if (s.md[j] > 900)
+                body += io::number_text(s.md[j], 12) + "," + io::number_text(s.inc[j] / kDeg, 12) +
+                        "," + io::number_text(s.azi[j] / kDeg, 12) + "\n";
+        const std::string path = write_survey(name, params, body);
+        const auto run = run_cli({"run", "--model", model, "--survey", path, "--format", "csv"});
+        EXPECT_EQ(run.exit_code, 0) << run.err;
+        return parse_csv_text(run.out);
+    };
+    const CsvTable ha = from_kop("ref-from-kop.csv", source_path(kData + "surveys/reference-well.csv"));
+    const CsvTable hb = from_kop("st-from-kop.csv", dir + "sidetrack.csv");
+    auto find_md = [&](const CsvTable &h, double md) {
+        for (std::size_t j = 0; j < h.rows.size(); ++j)
+            if (std::abs(cell(h, j, "md") - md) < 1e-9)
+                return j;
+        ADD_FAILURE() << "MD " << md << " not in the run from the KOP";
+        return std::size_t{0};
+    };
+    auto pcr = [&](const CsvTable &h, std::size_t j, const double u[3]) {
+        const double c[3][3] = {
+            {cell(h, j, "cov_nn"), cell(h, j, "cov_ne"), cell(h, j, "cov_nv")},
+            {cell(h, j, "cov_ne"), cell(h, j, "cov_ee"), cell(h, j, "cov_ev")},
+            {cell(h, j, "cov_nv"), cell(h, j, "cov_ev"), cell(h, j, "cov_vv")}};
+        double q = 0;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                q += u[a] * c[a][b] * u[b];
+        return std::sqrt(std::max(0.0, q));
+    };
+    std::size_t checked = 0;
+    for (std::size_t i = 1; i < t.rows.size(); ++i) {
+        double u[3] = {cell(t, i, "offset_north") - cell(t, i, "ref_north"),
+                       cell(t, i, "offset_east") - cell(t, i, "ref_east"),
+                       cell(t, i, "offset_tvd") - cell(t, i, "ref_tvd")};
+        const double d = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        if (d < 1.0)
+            continue; // u from printed positions is too coarse this close
+        for (double &x : u)
+            x /= d;
+        const double ra = pcr(ha, find_md(ha, cell(t, i, "ref_md")), u);
+        const double rb = pcr(hb, find_md(hb, cell(t, i, "offset_md")), u);
+        const double ref_pcr = cell(t, i, "ref_pcr"), off_pcr = cell(t, i, "offset_pcr");
+        EXPECT_NEAR(ref_pcr, ra, 1e-6 + 1e-6 * ra) << cell(t, i, "ref_md");
+        EXPECT_NEAR(off_pcr, rb, 1e-6 + 1e-6 * rb) << cell(t, i, "ref_md");
+        ++checked;
+    }
+    EXPECT_GT(checked, 30u);
+
+    // The other combinations, named in the header; both count the 900 m above the KOP.
+    auto args = std::vector<std::string>{"clearance", "--reference", dir + "reference.program.yaml",
+                                         "--offset", dir + "sidetrack.program.yaml"};
+    auto with = [&](const char *flag) {
+        auto a = args;
+        a.push_back(flag);
+        return run_cli(a);
+    };
+    const auto ind = with("--independent"), cor = with("--correlated");
+    ASSERT_EQ(ind.exit_code, 1) << ind.err;
+    ASSERT_EQ(cor.exit_code, 1) << cor.err;
+    EXPECT_NE(ind.out.find("sigma combination: independent wells"), std::string::npos);
+    EXPECT_NE(cor.out.find("sigma combination: shared sources removed"), std::string::npos);
+    const CsvTable ti = parse_csv_text(ind.out);
+    ASSERT_EQ(ti.rows.size(), t.rows.size());
+    for (std::size_t i = 1; i < t.rows.size(); ++i)
+        EXPECT_LT(cell(t, i, "ref_pcr"), cell(ti, i, "ref_pcr")) << cell(t, i, "ref_md");
+    auto both = args;
+    both.push_back("--independent");
+    both.push_back("--correlated");
+    EXPECT_EQ(run_cli(both).exit_code, 2);
+}
+
+// A program reference gives the CSV reference's rows for offsets 01–06 (its survey, its one
+// leg's model for every well), alone or mixed with the sidetrack program in one run; a
+// sidetrack of another well and a program that is not a sidetrack are refused by name.
+TEST(ClearanceSidetrack, ProgramReferenceWithSurveyOffsets) {
+    const std::string dir = source_path(kData + "programs/");
+    const std::string model = source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml");
+    const std::string glob = source_path(kData + "surveys/0*-well.csv");
+    auto rows_of = [](const std::string &text) {
+        std::string out;
+        std::istringstream in(text);
+        for (std::string line; std::getline(in, line);)
+            if (!line.empty() && line[0] != '#' && line.rfind("offset,", 0) != 0)
+                out += line + "\n";
+        return out;
+    };
+    const auto csv = run_cli({"clearance", "--reference",
+                              source_path(kData + "surveys/reference-well.csv"), "--offset", glob,
+                              "--model", model});
+    const auto prog = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                               "--offset", glob});
+    ASSERT_LE(csv.exit_code, 1) << csv.err;
+    ASSERT_EQ(prog.exit_code, csv.exit_code) << prog.err;
+    ASSERT_GT(rows_of(csv.out).size(), 1000u);
+    EXPECT_EQ(rows_of(prog.out), rows_of(csv.out));
+    EXPECT_NE(prog.out.find("reference: " + dir + "reference.program.yaml (program; survey"),
+              std::string::npos)
+        << prog.out;
+    // Mixed: the six surveys and the sidetrack in one run, rows in the offsets' order.
+    const auto mixed = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                                "--offset", glob, "--offset", dir + "sidetrack.program.yaml"});
+    const auto side = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                               "--offset", dir + "sidetrack.program.yaml"});
+    ASSERT_EQ(mixed.exit_code, 1) << mixed.err;
+    EXPECT_EQ(rows_of(mixed.out), rows_of(prog.out) + rows_of(side.out));
+    EXPECT_NE(mixed.out.find("sigma combination (sidetrack " + dir +
+                             "sidetrack.program.yaml): deepest common point"),
+              std::string::npos)
+        << mixed.out;
+    // A sidetrack of another well, a program that is not a sidetrack, a CSV reference.
+    const std::string other = eou::test::scratch_dir() + "other.program.yaml";
+    eou::test::write_file(other, "program_format: 1\nsurvey: " + source_path(kData + "surveys/01-well.csv") +
+                                     "\nlegs:\n  - {model: " + model + ", to_md: end}\n");
+    const std::string st_other = eou::test::scratch_dir() + "st-other.program.yaml";
+    eou::test::write_file(st_other, "program_format: 1\nparent: other.program.yaml\nkop_md: 900\n"
+                                    "survey: " + dir + "sidetrack.csv\nlegs:\n  - {model: " +
+                                        model + ", to_md: end}\n");
+    auto r = run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset", st_other});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("st-other.program.yaml:2:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not of the reference"), std::string::npos) << r.err;
+    r = run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset", other});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("not a sidetrack"), std::string::npos) << r.err;
+    r = run_cli({"clearance", "--reference", source_path(kData + "surveys/reference-well.csv"),
+                 "--offset", dir + "sidetrack.program.yaml", "--model", model});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("not of the reference"), std::string::npos) << r.err;
 }
 
 TEST(ClearanceCli, BadInputsNameTheFile) {
