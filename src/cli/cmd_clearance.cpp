@@ -1,6 +1,7 @@
 // eou clearance -- the ISCWSA separation rule between a reference well and its offsets
 // (docs/clearance.md). Options -> eou::evaluate_pair per offset -> one table.
 #include "cli/app.hpp"
+#include "cli/clearance_run.hpp"
 #include "cli/option_range.hpp"
 #include "cli/program_options.hpp"
 #include "cli/well_options.hpp"
@@ -36,23 +37,8 @@ namespace eou::cli {
 
 namespace {
 
-struct ClearanceCliOptions {
-    std::string reference;
-    std::vector<std::string> offsets;
-    std::string model, reference_model, offset_model;
-    std::string reference_diameter, offset_diameter;
-    std::string reference_program, offset_program; // a well and its sidetrack
-    double k = 3.5, sigma_pa = 0.5, surface_margin = 0.3, step = 0, sf_cutoff = 0;
-    std::string scan = "3d", policy, output = "-", format = "csv", shard;
-    bool correlated = false, independent = false, no_prune = false;
-    unsigned jobs = 0;
-    WellOptions well;
-};
-
-struct Threshold {
-    std::string name;
-    double below = 0;
-};
+using Threshold = ClearanceThreshold;
+using OffsetResult = ClearanceOffsetResult;
 
 std::string num(double v, int digits = 10) {
     return io::number_text(v, digits);
@@ -116,11 +102,19 @@ std::vector<Threshold> read_policy(const std::string &path) {
 }
 
 std::string status_of(double sf, const std::vector<Threshold> &policy) {
+    return clearance_status(sf, policy);
+}
+
+} // namespace
+
+std::string clearance_status(double sf, const std::vector<ClearanceThreshold> &policy) {
     for (const auto &t : policy)
         if (sf < t.below)
             return t.name;
     return "ok";
 }
+
+namespace {
 
 // "8.5in", "216mm", "0.2159m" -> m. Bare numbers are rejected (the unit is not guessable).
 std::optional<double> parse_diameter(const std::string &text) {
@@ -261,14 +255,6 @@ LoadedWell load_well(const std::string &path, const ToolModel &model, const Clea
     return lw;
 }
 
-struct OffsetResult {
-    ClearancePair pair;
-    std::vector<std::string> warnings;
-    std::string diameter_source;
-    double radius = 0;
-    std::size_t stations = 0;
-};
-
 // The table: the rule, `rule` (σ combination, covariance), `wells` (models, files), the policy,
 // one summary per offset and the rows. Exit 1 when a minimum SF is below `stop`.
 int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format format,
@@ -329,6 +315,16 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
                               r.distance, r.ref_pcr, r.offset_pcr, r.calc_hole, r.sf, r.masd,
                               r.separation, status_of(r.sf, policy)});
         }
+    }
+    if (o.capture) {
+        ClearanceOutcome &c = *o.capture;
+        c.table = std::move(t);
+        c.offsets = offsets;
+        c.results = results;
+        c.policy = policy;
+        c.stop = stop;
+        c.below_stop = fail;
+        return fail ? kExitCheckFailed : kExitOk;
     }
     io::AtomicFile file(o.output, ctx.out);
     io::write_table(file.stream(), t, format);
@@ -561,6 +557,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         r.diameter_source = off.diameter_source;
         r.radius = off.well->hole_radius();
         r.stations = off.well->size();
+        if (o.capture)
+            for (std::size_t k = 0; k < off.well->size(); ++k)
+                r.path.push_back(off.well->position(k));
         // Identical path and slot: every D is 0 (a copy of the reference under another name).
         const ClearanceWell &a = *ref.well;
         const ClearanceWell &b = *off.well;
@@ -594,6 +593,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                      : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
         "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
         "were a station inserted there; offset path by minimum curvature"};
+    if (o.capture)
+        for (std::size_t k = 0; k < ref.well->size(); ++k)
+            o.capture->reference_path.push_back(ref.well->position(k));
     const std::string ref_name =
         ref_is_program ? o.reference + " (program; survey " + reference + ")" : o.reference;
     std::vector<std::string> wells = {"reference: " + ref_name + ", model " +
@@ -716,6 +718,13 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
             ctx.warn(w);
         r.pair.rows =
             station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, 0.5 * ref_d, 0.5 * off_d, {}, co);
+        if (o.capture && o.capture->reference_path.empty())
+            for (const StationRow &a : kp.rows_a)
+                o.capture->reference_path.push_back(
+                    {slot[0] + a.north, slot[1] + a.east, slot[2] + a.tvd});
+        if (o.capture)
+            for (const StationRow &b : kp.rows_b)
+                r.path.push_back({slot[0] + b.north, slot[1] + b.east, slot[2] + b.tvd});
     } else {
         if (m < 1)
             throw InputError(off_spec.file.kop_where,
@@ -724,6 +733,15 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
         const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
         r.pair.rows = shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d,
                                        mode == PairSigma::Shared, co);
+        if (o.capture && o.capture->reference_path.empty())
+            for (const StationRow &a : pair.rows_a())
+                o.capture->reference_path.push_back(
+                    {slot[0] + a.north, slot[1] + a.east, slot[2] + a.tvd});
+        if (o.capture)
+            for (std::size_t k = m; k < pair.rows_b().size(); ++k) {
+                const StationRow &b = pair.rows_b()[k];
+                r.path.push_back({slot[0] + b.north, slot[1] + b.east, slot[2] + b.tvd});
+            }
     }
     r.radius = 0.5 * off_d;
     r.stations = off.well.survey.size();
@@ -827,6 +845,8 @@ int execute_merge(const MergeCliOptions &o, Context &ctx) {
 }
 
 } // namespace
+
+int run_clearance(const ClearanceCliOptions &o, Context &ctx) { return execute(o, ctx); }
 
 void add_clearance_command(CLI::App &app, Context &ctx) {
     auto o = std::make_shared<ClearanceCliOptions>();

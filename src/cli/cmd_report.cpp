@@ -2,6 +2,7 @@
 // tolerances and, for several surveys with --diameter, the column-overlap section.
 #include "cli/app.hpp"
 #include "cli/batch_driver.hpp"
+#include "cli/clearance_run.hpp"
 #include "cli/option_range.hpp"
 #include "cli/program_options.hpp"
 #include "cli/overlap_io.hpp"
@@ -33,7 +34,8 @@ namespace eou::cli {
 namespace {
 
 struct ReportCliOptions {
-    std::vector<std::string> models, surveys, tolerances, logs, programs;
+    std::vector<std::string> models, surveys, tolerances, logs, programs, offsets;
+    std::string clearance_policy;
     std::string input_format;
     std::string output, date, title;
     double sigma = 2.0;
@@ -229,6 +231,47 @@ int execute(const ReportCliOptions &o, Context &ctx) {
                           "(or --head-offsets) to check the overlap of adjacent columns.";
     }
 
+    // Anti-collision: `eou clearance --reference SURVEY1 --offset ... --model MODEL1`, the same
+    // call (docs/clearance.md); the report draws its outcome.
+    if (!o.offsets.empty()) {
+        if (o.surveys.empty() || o.models.empty())
+            throw InputError({"--offset", 0, 0, ""},
+                             "needs --survey (the first is the reference well) and --model (the "
+                             "first is every well's model)");
+        ClearanceCliOptions co;
+        co.reference = o.surveys.front();
+        co.offsets = o.offsets;
+        co.model = o.models.front();
+        co.policy = o.clearance_policy;
+        co.well = o.well;
+        ClearanceOutcome out;
+        co.capture = &out;
+        run_clearance(co, ctx);
+        ReportClearance rc;
+        for (const auto &h : out.table.comments)
+            if (h.rfind("summary: ", 0) != 0 && h.rfind("units: ", 0) != 0)
+                rc.header.push_back(h);
+        rc.reference = co.reference;
+        rc.reference_path = out.reference_path;
+        rc.below_stop = out.below_stop;
+        for (const auto &t : out.policy)
+            rc.policy.emplace_back(t.name, t.below);
+        for (std::size_t i = 0; i < out.offsets.size(); ++i) {
+            const ClearanceOffsetResult &r = out.results[i];
+            ReportClearanceOffset ro;
+            ro.name = out.offsets[i];
+            ro.rows = r.pair.rows;
+            ro.path = r.path;
+            ro.min_row = r.pair.min_row;
+            if (!ro.rows.empty())
+                ro.status = clearance_status(ro.rows[ro.min_row].sf, out.policy);
+            else
+                ro.note = "no offset point";
+            rc.offsets.push_back(std::move(ro));
+        }
+        in.clearance = std::move(rc);
+    }
+
     Report rep = make_report(in, format, stem);
     for (const auto &w : rep.warnings)
         ctx.warn(w);
@@ -246,7 +289,8 @@ int execute(const ReportCliOptions &o, Context &ctx) {
     if (in.overlap)
         for (const auto &p : in.overlap->pairs)
             overlap_fail = overlap_fail || !p.pass;
-    return (rep.tolerances_met && !overlap_fail) ? kExitOk : kExitCheckFailed;
+    const bool clearance_stop = in.clearance && in.clearance->below_stop;
+    return (rep.tolerances_met && !overlap_fail && !clearance_stop) ? kExitOk : kExitCheckFailed;
 }
 
 } // namespace
@@ -262,6 +306,13 @@ void add_report_command(CLI::App &app, Context &ctx) {
                     "Survey program YAML (legs of tools, docs/survey-program.md), overlaid like a "
                     "model; its legs are shaded on the MD axis of the plots (repeatable)");
     cmd->add_option("--survey,-s", o->surveys, "Survey CSV file(s); several: overlap section");
+    cmd->add_option("--offset", o->offsets,
+                    "Offset survey CSV, folder or glob (repeatable): an anti-collision section, "
+                    "the first --survey as the reference and the first --model for every well, as "
+                    "eou clearance computes it; exit 1 when an SF is below the stop threshold");
+    cmd->add_option("--clearance-policy", o->clearance_policy,
+                    "eou clearance's --policy for the anti-collision section (default: stop "
+                    "1.0, caution 1.5)");
     cmd->add_option("--logs", o->logs,
                     "Inclinometer logs, folders (recursive) or globs, read as eou batch reads "
                     "them: a site report with a summary table and a compact page per hole");

@@ -681,6 +681,106 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         doc.para(in.overlap_note, "note");
     }
 
+    // Anti-collision (eou clearance's rows; docs/clearance.md).
+    if (in.clearance) {
+        const ReportClearance &cl = *in.clearance;
+        doc.heading(2, "Anti-collision", "clearance");
+        doc.list(cl.header);
+        std::vector<std::vector<std::string>> rows;
+        for (const auto &off : cl.offsets) {
+            if (off.rows.empty()) {
+                rows.push_back({off.name, "—", "—", "—", off.note});
+                continue;
+            }
+            const ClearanceRow &m = off.rows[off.min_row];
+            rows.push_back({off.name, num(m.sf, 6), fixed(m.ref_md, 2), fixed(m.offset_md, 2),
+                            off.status});
+        }
+        std::string pol;
+        for (const auto &[name, below] : cl.policy)
+            pol += (pol.empty() ? "" : ", ") + name + " below SF " + num(below, 4);
+        doc.table({"offset", "min SF", "at reference MD (m)", "offset MD (m)", "status"}, rows,
+                  "Minimum separation factor per offset (" + pol + ", ok otherwise)");
+        auto policy_lines = [&](svg::Plot &p, double x0, double x1) {
+            for (std::size_t i = 0; i < cl.policy.size(); ++i) {
+                svg::Series l;
+                l.label = cl.policy[i].first + " (SF " + num(cl.policy[i].second, 4) + ")";
+                l.color = i == 0 ? "#d62728" : "#ff7f0e";
+                l.dashed = true;
+                l.x = {x0, x1};
+                l.y = {cl.policy[i].second, cl.policy[i].second};
+                p.series.push_back(std::move(l));
+            }
+        };
+        for (std::size_t i = 0; i < cl.offsets.size(); ++i) {
+            const auto &off = cl.offsets[i];
+            if (off.rows.empty())
+                continue;
+            svg::Plot p;
+            p.title = "Separation factor vs reference MD: " + off.name;
+            p.x.label = "reference MD (m)";
+            p.y.label = "separation factor";
+            p.height = 330;
+            svg::Series sf;
+            sf.label = "SF";
+            sf.color = color(0);
+            for (const auto &r : off.rows) {
+                sf.x.push_back(r.ref_md);
+                sf.y.push_back(r.sf);
+            }
+            p.series.push_back(std::move(sf));
+            policy_lines(p, off.rows.front().ref_md, off.rows.back().ref_md);
+            doc.plot(std::move(p), "Ladder plot of " + off.name +
+                                       ": SF at each reference point; dashed: the policy's "
+                                       "thresholds");
+        }
+        svg::Plot plan;
+        plan.title = "Plan view of the wells";
+        plan.x.label = "east (m)";
+        plan.y.label = "north (m)";
+        plan.equal_aspect = true;
+        svg::Series ref;
+        ref.label = "reference";
+        ref.color = "#000000";
+        for (const auto &q : cl.reference_path) {
+            ref.x.push_back(q[1]);
+            ref.y.push_back(q[0]);
+        }
+        plan.series.push_back(std::move(ref));
+        for (std::size_t i = 0; i < cl.offsets.size(); ++i) {
+            svg::Series w;
+            w.label = cl.offsets[i].name;
+            w.color = color(i + 1);
+            for (const auto &q : cl.offsets[i].path) {
+                w.x.push_back(q[1]);
+                w.y.push_back(q[0]);
+            }
+            plan.series.push_back(std::move(w));
+        }
+        doc.plot(std::move(plan), "Every well's stations in the site frame (north, east), equal "
+                                  "scales");
+        svg::Plot tc;
+        tc.title = "Travelling cylinder (north up)";
+        tc.x.label = "east of the reference point (m)";
+        tc.y.label = "north of the reference point (m)";
+        tc.equal_aspect = true;
+        for (std::size_t i = 0; i < cl.offsets.size(); ++i) {
+            svg::Series w;
+            w.label = cl.offsets[i].name;
+            w.color = color(i + 1);
+            w.line = false;
+            w.markers = true;
+            for (const auto &r : cl.offsets[i].rows) {
+                w.x.push_back(r.distance * std::sin(r.bearing));
+                w.y.push_back(r.distance * std::cos(r.bearing));
+            }
+            tc.series.push_back(std::move(w));
+        }
+        doc.plot(std::move(tc),
+                 "Each offset's point seen from each reference point: at the horizontal bearing "
+                 "(grid, north up) and the centre-to-centre distance (m)");
+    }
+
     if (!rep.warnings.empty()) {
         doc.heading(2, "Warnings");
         doc.list(rep.warnings);

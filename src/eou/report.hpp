@@ -7,6 +7,7 @@
 // section from overlap.hpp. Units in the report: m, deg; sigmas K-scaled (K = sigma).
 #pragma once
 
+#include "eou/clearance.hpp"
 #include "eou/model.hpp"
 #include "eou/run.hpp"
 #include "eou/overlap.hpp"
@@ -47,6 +48,25 @@ struct ReportOverlap {
     OverlapOptions options;
 };
 
+// The anti-collision section (`eou report --offset`): the result of `eou clearance` (the same
+// call, docs/clearance.md), drawn and tabulated; nothing is computed here.
+struct ReportClearanceOffset {
+    std::string name;
+    std::vector<ClearanceRow> rows;
+    std::vector<Vec3> path;     // site-frame stations (N, E, TVD)
+    std::size_t min_row = 0;    // when rows is not empty
+    std::string status;         // of the minimum SF under the policy
+    std::string note;           // instead of a minimum (no rows)
+};
+struct ReportClearance {
+    std::vector<std::string> header; // the `eou clearance` header lines
+    std::vector<ReportClearanceOffset> offsets;
+    std::vector<std::pair<std::string, double>> policy; // status name, SF threshold (ascending)
+    std::vector<Vec3> reference_path;
+    std::string reference;
+    bool below_stop = false; // `eou clearance` exits 1
+};
+
 struct ReportInputs {
     std::vector<ReportModel> models;
     std::vector<ReportSurvey> surveys;
@@ -65,6 +85,7 @@ struct ReportInputs {
     // vertical section, error budget or station table, which the batch tables carry).
     bool site = false;
     std::optional<ReportOverlap> overlap;
+    std::optional<ReportClearance> clearance;
     std::string overlap_note; // shown instead of the overlap section when it is absent
 };
 

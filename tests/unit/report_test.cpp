@@ -151,6 +151,87 @@ TEST(Report, GoldenModuloDate) {
     EXPECT_EQ(html, golden) << "regenerate with EOU_UPDATE_GOLDEN=1 after checking the diff";
 }
 
+// The anti-collision section (eou report --offset): the standard-set reference against offsets
+// 01 and 03 (tests/data/clearance/README.md). Golden modulo date, version and source folder;
+// the summary table carries eou clearance's minimum SF and status, and the report's exit status
+// is eou clearance's for the same inputs and policy (03 is below stop; 01 only caution; a
+// policy with stop 0.4 passes both).
+TEST(Report, AntiCollisionSectionGoldenAndVerdict) {
+    const std::string data = source_path("tests/data/clearance/");
+    const std::string model = data + "iscwsa-mwd-rev4-clearance-set.yaml";
+    const std::string ref = data + "surveys/reference-well.csv";
+    const std::string o1 = data + "surveys/01-well.csv", o3 = data + "surveys/03-well.csv";
+    const std::string out = eou::test::temp_dir() + "/anti-collision.html";
+    auto report = [&](std::vector<std::string> offsets, const std::string &policy) {
+        std::vector<std::string> a = {"report", "--model", model, "--survey", ref,
+                                      "--date", "2026-01-01", "--output", out};
+        for (const auto &x : offsets) {
+            a.push_back("--offset");
+            a.push_back(x);
+        }
+        if (!policy.empty()) {
+            a.push_back("--clearance-policy");
+            a.push_back(policy);
+        }
+        return run_cli(a);
+    };
+    auto clearance = [&](std::vector<std::string> offsets, const std::string &policy) {
+        std::vector<std::string> a = {"clearance", "--reference", ref, "--model", model};
+        for (const auto &x : offsets) {
+            a.push_back("--offset");
+            a.push_back(x);
+        }
+        if (!policy.empty()) {
+            a.push_back("--policy");
+            a.push_back(policy);
+        }
+        return run_cli(a);
+    };
+    const auto r = report({o1, o3}, "");
+    const auto c = clearance({o1, o3}, "");
+    ASSERT_EQ(c.exit_code, 1) << c.err;
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    std::string html = read_file(out);
+    EXPECT_NE(html.find("Anti-collision"), std::string::npos);
+    for (const char *s : {"Separation factor vs reference MD", "Plan view of the wells",
+                          "Travelling cylinder"})
+        EXPECT_NE(html.find(s), std::string::npos) << s;
+    // eou clearance's summaries: "min SF X at ref MD Y m, offset MD Z m: status".
+    const std::regex sum("summary: ([^:]*): min SF ([^ ]+) at ref MD [^,]+, offset MD [^:]+: (\\w+)");
+    std::size_t n = 0;
+    for (std::sregex_iterator it(c.out.begin(), c.out.end(), sum), end; it != end; ++it, ++n) {
+        const std::string row = "<td>" + (*it)[1].str() + "</td><td>" + (*it)[2].str() + "</td>";
+        EXPECT_NE(html.find(row), std::string::npos) << row;
+        EXPECT_NE(html.find("<td>" + (*it)[3].str() + "</td></tr>"), std::string::npos);
+    }
+    EXPECT_EQ(n, 2u);
+    auto mask = [](std::string s) {
+        s = std::regex_replace(s, std::regex("<td>date</td><td>[^<]*</td>"),
+                               "<td>date</td><td>DATE</td>");
+        s = std::regex_replace(s, std::regex("eou [0-9]+\\.[0-9]+\\.[0-9]+[^ <]*"), "eou VERSION");
+        const std::string src = source_path("");
+        for (std::size_t p; (p = s.find(src)) != std::string::npos;)
+            s.replace(p, src.size(), "SRC/");
+        return s;
+    };
+    html = mask(html);
+    const std::string golden_path = source_path("tests/data/report/anti-collision.html");
+    if (std::getenv("EOU_UPDATE_GOLDEN"))
+        eou::test::write_file(golden_path, html);
+    EXPECT_EQ(html, read_file(golden_path))
+        << "regenerate with EOU_UPDATE_GOLDEN=1 after checking the diff";
+
+    // Verdicts agree: 01 alone is caution (exit 0); stop at 0.4 passes 03 too.
+    EXPECT_EQ(report({o1}, "").exit_code, 0);
+    EXPECT_EQ(clearance({o1}, "").exit_code, 0);
+    const std::string pol = eou::test::scratch_dir() + "stop-0.4.txt";
+    eou::test::write_file(pol, "stop: 0.4\ncaution: 1.5\n");
+    EXPECT_EQ(clearance({o1, o3}, pol).exit_code, 0);
+    EXPECT_EQ(report({o1, o3}, pol).exit_code, 0);
+    // Without a survey to be the reference: refused.
+    EXPECT_EQ(run_cli({"report", "--model", model, "--offset", o1, "--output", out}).exit_code, 2);
+}
+
 TEST(Report, MarkdownWritesStandaloneSvgs) {
     const std::string dir = eou::test::temp_dir();
     auto args = example_args(dir + "/rep.md");
