@@ -447,10 +447,26 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                              "only; expected no --shard, --step, --scan or --sf-cutoff");
     }
     if (n_plain == 0) { // sidetracks of the reference only: no survey offset needs a model
-        if (!o.model.empty() || !o.offset_model.empty())
-            throw InputError({o.model.empty() ? "--offset-model" : "--model", 0, 0, ""},
-                             "every offset is a sidetrack program naming its models; expected "
-                             "no --model (it applies to survey offsets)");
+        // The programs name their models; a --model (--offset-model) is accepted only as the
+        // same model as every leg's (by model hash), so that it cannot silently not apply.
+        for (const std::string *given : {&o.model, &o.offset_model}) {
+            if (given->empty())
+                continue;
+            const char *option = given == &o.model ? "--model" : "--offset-model";
+            const std::string want = model_hash(io::load_model_file(*given));
+            std::vector<const ProgramSpec *> specs = {&ref_spec};
+            for (const auto &sp : side_spec)
+                specs.push_back(&sp);
+            for (const ProgramSpec *sp : specs)
+                for (const auto &leg : sp->file.legs)
+                    if (model_hash(io::load_model_file(leg.model)) != want)
+                        throw InputError(leg.where,
+                                         "this leg's model " + leg.model + " is not the " +
+                                             option + " " + *given +
+                                             " (different model hash); every offset is a "
+                                             "sidetrack program naming its models, so expected "
+                                             "no " + option + " or the same model");
+        }
         std::vector<std::string> rule, wells;
         std::vector<OffsetResult> results;
         for (std::size_t i = 0; i < offsets.size(); ++i)

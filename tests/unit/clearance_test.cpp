@@ -775,6 +775,17 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
         return out;
     };
     EXPECT_EQ(rows_of(r.out), rows_of(old.out));
+    // --model: accepted as the programs' own model (same hash), refused otherwise.
+    const auto same = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                               "--offset", dir + "sidetrack.program.yaml", "--model", model});
+    EXPECT_EQ(same.exit_code, 1) << same.err;
+    EXPECT_EQ(same.out, r.out);
+    const auto other = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                                "--offset", dir + "sidetrack.program.yaml", "--model",
+                                source_path("models/iscwsa-mwd-rev5.yaml")});
+    EXPECT_EQ(other.exit_code, 2);
+    EXPECT_NE(other.err.find("reference.program.yaml:"), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("different model hash"), std::string::npos) << other.err;
     const CsvTable t = parse_csv_text(r.out);
     ASSERT_GT(t.rows.size(), 40u);
     EXPECT_EQ(cell(t, 0, "ref_md"), 900.0);

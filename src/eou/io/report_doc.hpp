@@ -82,8 +82,11 @@ public:
             body_ += "\n";
             for (const auto &r : rows) {
                 body_ += "|";
-                for (const auto &c : r)
-                    body_ += " " + markdown_cell(c) + " |";
+                for (const auto &c : r) { // appended piecewise: GCC 12 warns (-Wrestrict)
+                    body_ += ' ';         // on " " + std::string inlined here
+                    body_ += markdown_cell(c);
+                    body_ += " |";
+                }
                 body_ += "\n";
             }
             body_ += "\n";
