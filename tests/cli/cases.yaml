@@ -645,3 +645,13 @@ cases:
     exit: 2
     stdout_empty: true
     stderr_contains: ["term GXY-GD (continuous x/y gyro) runs at MD 30 m, where the hole is vertical and the term is undefined (it divides by sin of the inclination); expected a hybrid tool"]
+  # --- a well and its sidetrack through --reference/--offset programs (docs/clearance.md §2.3) ---
+  - name: clearance-sidetrack-program-deepest-common-point
+    args: [clearance, --reference, tests/data/clearance/programs/reference.program.yaml, --offset, tests/data/clearance/programs/sidetrack.program.yaml]
+    exit: 1
+    stdout_contains: ["# sigma combination: deepest common point", "sidetrack of the reference at MD 900 m", "\ntests/data/clearance/programs/sidetrack.program.yaml,900,900,0,0,900,900,0,0,0,0,0,0,0.762,-0.6068571429,"]
+  - name: clearance-sidetrack-of-another-well-refused
+    args: [clearance, --reference, tests/data/clearance/surveys/reference-well.csv, --offset, tests/data/clearance/programs/sidetrack.program.yaml, --model, tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["sidetrack.program.yaml:5:", "not of the reference tests/data/clearance/surveys/reference-well.csv"]
