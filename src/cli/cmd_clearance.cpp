@@ -168,7 +168,9 @@ bool is_offset_file(const std::string &name) {
     return ends(".csv") || ends(".program.yaml") || ends(".program.yml");
 }
 
-std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
+// `from_pattern` (optional): for each file, the folder or pattern it came from ("" if named).
+std::vector<std::string> expand_offsets(const std::vector<std::string> &args,
+                                        std::vector<std::string> *from_pattern = nullptr) {
     namespace fs = std::filesystem;
     std::vector<std::string> out;
     for (const auto &a : args) {
@@ -183,6 +185,8 @@ std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
                 throw InputError({a, 0, 0, ""}, "folder holds no .csv survey or .program.yaml "
                                                 "program; expected offsets");
             out.insert(out.end(), files.begin(), files.end());
+            if (from_pattern)
+                from_pattern->resize(out.size(), a);
         } else if (a.find_first_of("*?[") != std::string::npos) {
             glob_t g{};
             const int rc = ::glob(a.c_str(), 0, nullptr, &g);
@@ -195,8 +199,12 @@ std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
                 throw InputError({a, 0, 0, ""}, "pattern matches no file; expected offsets");
             std::sort(files.begin(), files.end());
             out.insert(out.end(), files.begin(), files.end());
+            if (from_pattern)
+                from_pattern->resize(out.size(), a);
         } else {
             out.push_back(a);
+            if (from_pattern)
+                from_pattern->resize(out.size(), "");
         }
     }
     return out;
@@ -411,7 +419,45 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                                  " names its model; expected no --reference-model");
         reference = ref_spec.file.survey;
     }
-    std::vector<std::string> offsets = expand_offsets(o.offsets);
+    std::vector<std::string> from_pattern;
+    std::vector<std::string> offsets = expand_offsets(o.offsets, &from_pattern);
+    {
+        // A folder or pattern that also holds the reference, or the survey a program among the
+        // inputs names, gives that file too: it is the reference (or the program's survey),
+        // not an offset, and is left out with a warning. Named explicitly it stays an error.
+        std::vector<std::string> program_surveys;
+        if (ref_is_program)
+            program_surveys.push_back(ref_spec.file.survey);
+        for (const auto &f : offsets)
+            if (is_program_file(f))
+                program_surveys.push_back(read_program_spec(f, {}).file.survey);
+        std::vector<std::string> kept;
+        for (std::size_t i = 0; i < offsets.size(); ++i) {
+            bool drop = false;
+            if (!from_pattern[i].empty()) {
+                if (same_file(offsets[i], o.reference) || same_file(offsets[i], reference)) {
+                    ctx.warn(offsets[i] + ": the reference itself, left out of the offsets of " +
+                             from_pattern[i]);
+                    drop = true;
+                } else {
+                    for (const auto &ps : program_surveys)
+                        if (same_file(offsets[i], ps)) {
+                            ctx.warn(offsets[i] + ": the survey of a program given, left out "
+                                                  "of the offsets of " + from_pattern[i]);
+                            drop = true;
+                            break;
+                        }
+                }
+            }
+            if (!drop)
+                kept.push_back(offsets[i]);
+        }
+        offsets = std::move(kept);
+        if (offsets.empty())
+            throw InputError({o.offsets.front(), 0, 0, ""},
+                             "no offset left besides the reference and the programs' surveys; "
+                             "expected offset surveys or sidetrack programs");
+    }
     std::vector<ProgramSpec> side_spec(offsets.size());
     std::vector<char> is_side(offsets.size(), 0);
     std::size_t n_side = 0;

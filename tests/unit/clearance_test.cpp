@@ -913,6 +913,21 @@ TEST(ClearanceSidetrack, ProgramReferenceWithSurveyOffsets) {
                              "sidetrack.program.yaml): deepest common point"),
               std::string::npos)
         << mixed.out;
+    // Folders that also hold the reference or a program's survey: those are left out, with a
+    // warning naming them.
+    const auto folder = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                                 "--offset", source_path(kData + "surveys")});
+    EXPECT_EQ(rows_of(folder.out), rows_of(prog.out));
+    EXPECT_NE(folder.err.find("reference-well.csv: the reference itself, left out"),
+              std::string::npos)
+        << folder.err;
+    const auto own = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
+                              "--offset", source_path(kData + "programs")});
+    EXPECT_EQ(own.exit_code, 1) << own.err;
+    EXPECT_EQ(rows_of(own.out), rows_of(side.out));
+    EXPECT_NE(own.err.find("sidetrack.csv: the survey of a program given, left out"),
+              std::string::npos)
+        << own.err;
     // A sidetrack of another well, a program that is not a sidetrack, a CSV reference.
     const std::string other = eou::test::scratch_dir() + "other.program.yaml";
     eou::test::write_file(other, "program_format: 1\nsurvey: " + source_path(kData + "surveys/01-well.csv") +
