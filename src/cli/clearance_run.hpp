@@ -52,7 +52,7 @@ struct ClearanceOutcome {
     std::vector<ClearanceOffsetResult> results;
     std::vector<ClearanceThreshold> policy; // ascending thresholds
     double stop = 1.0;
-    bool below_stop = false;     // the command's exit 1
+    bool below_stop = false;          // the command's exit 1
     std::vector<Vec3> reference_path; // site-frame stations of the reference
 };
 

@@ -347,9 +347,8 @@ bool is_program_file(const std::string &path);
 bool same_file(const std::string &a, const std::string &b);
 OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const ClearanceOptions &co,
                             const std::string &ref_program, const ProgramSpec &ref_spec,
-                            const std::string &off_program, const ProgramSpec &off_spec,
-                            bool named, std::vector<std::string> &rule,
-                            std::vector<std::string> &wells);
+                            const std::string &off_program, const ProgramSpec &off_spec, bool named,
+                            std::vector<std::string> &rule, std::vector<std::string> &wells);
 
 int execute(const ClearanceCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
@@ -442,8 +441,10 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                 } else {
                     for (const auto &ps : program_surveys)
                         if (same_file(offsets[i], ps)) {
-                            ctx.warn(offsets[i] + ": the survey of a program given, left out "
-                                                  "of the offsets of " + from_pattern[i]);
+                            ctx.warn(offsets[i] +
+                                     ": the survey of a program given, left out "
+                                     "of the offsets of " +
+                                     from_pattern[i]);
                             drop = true;
                             break;
                         }
@@ -484,9 +485,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     }
     const std::size_t n_plain = offsets.size() - n_side;
     if (n_side > 0) {
-        const std::string &first =
-            offsets[static_cast<std::size_t>(std::find(is_side.begin(), is_side.end(), 1) -
-                                             is_side.begin())];
+        const std::string &first = offsets[static_cast<std::size_t>(
+            std::find(is_side.begin(), is_side.end(), 1) - is_side.begin())];
         if (!o.shard.empty() || o.step > 0 || o.scan != "3d" || o.sf_cutoff > 0)
             throw InputError({first, 0, 0, ""},
                              "a sidetrack of the reference is evaluated at stations in 3-D "
@@ -507,11 +507,12 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                 for (const auto &leg : sp->file.legs)
                     if (model_hash(io::load_model_file(leg.model)) != want)
                         throw InputError(leg.where,
-                                         "this leg's model " + leg.model + " is not the " +
-                                             option + " " + *given +
+                                         "this leg's model " + leg.model + " is not the " + option +
+                                             " " + *given +
                                              " (different model hash); every offset is a "
                                              "sidetrack program naming its models, so expected "
-                                             "no " + option + " or the same model");
+                                             "no " +
+                                             option + " or the same model");
         }
         std::vector<std::string> rule, wells;
         std::vector<OffsetResult> results;
@@ -528,7 +529,7 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                          "a tie_on: block (one model over the whole survey); expected its survey "
                          "as --reference with --reference-model, or only its sidetracks as "
                          "offsets");
-    const std::string ref_model_path = ref_is_program         ? ref_spec.file.legs[0].model
+    const std::string ref_model_path = ref_is_program              ? ref_spec.file.legs[0].model
                                        : o.reference_model.empty() ? o.model
                                                                    : o.reference_model;
     const std::string off_model_path = !o.offset_model.empty() ? o.offset_model
@@ -576,9 +577,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         offsets = std::vector<std::string>(offsets.begin() + static_cast<std::ptrdiff_t>(a),
                                            offsets.begin() + static_cast<std::ptrdiff_t>(b));
     }
-    LoadedWell ref = load_well(reference, ref_model, o, o.reference_diameter,
-                               "--reference-diameter", ctx.in,
-                               ref_is_program ? &ref_spec.file.well : nullptr);
+    LoadedWell ref =
+        load_well(reference, ref_model, o, o.reference_diameter, "--reference-diameter", ctx.in,
+                  ref_is_program ? &ref_spec.file.well : nullptr);
     for (const auto &w : ref.warnings)
         ctx.warn(w);
     std::ifstream no_stdin;
@@ -671,8 +672,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
                     (n_side > 0 ? " for the survey offsets" : ""));
     for (std::size_t i = 0; i < offsets.size(); ++i)
         if (is_side[i])
-            results[i] = sidetrack_pair(o, ctx, co, o.reference, ref_spec, offsets[i],
-                                        side_spec[i], true, rule, wells);
+            results[i] = sidetrack_pair(o, ctx, co, o.reference, ref_spec, offsets[i], side_spec[i],
+                                        true, rule, wells);
     return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
 }
 
@@ -732,7 +733,7 @@ bool same_file(const std::string &a, const std::string &b) {
 enum class PairSigma { DeepestCommonPoint, Independent, Shared };
 
 PairSigma pair_sigma(const ClearanceCliOptions &o) {
-    return o.correlated ? PairSigma::Shared
+    return o.correlated    ? PairSigma::Shared
            : o.independent ? PairSigma::Independent
                            : PairSigma::DeepestCommonPoint;
 }
@@ -742,9 +743,8 @@ PairSigma pair_sigma(const ClearanceCliOptions &o) {
 // shared sources removed (SharedWellPair). `rule` and `wells` receive the header lines.
 OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const ClearanceOptions &co,
                             const std::string &ref_program, const ProgramSpec &ref_spec,
-                            const std::string &off_program, const ProgramSpec &off_spec,
-                            bool named, std::vector<std::string> &rule,
-                            std::vector<std::string> &wells) {
+                            const std::string &off_program, const ProgramSpec &off_spec, bool named,
+                            std::vector<std::string> &rule, std::vector<std::string> &wells) {
     if (!ref_spec.file.parent.empty())
         throw InputError({ref_program, 0, 0, "parent"},
                          "the reference is itself a sidetrack; expected the well the offset "
@@ -793,8 +793,8 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
                              "the kick-off is above the parent's first station below its tie-on; "
                              "expected a KOP at or below it");
         const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
-        r.pair.rows = shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d,
-                                       mode == PairSigma::Shared, co);
+        r.pair.rows =
+            shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d, mode == PairSigma::Shared, co);
         if (o.capture && o.capture->reference_path.empty())
             for (const StationRow &a : pair.rows_a())
                 o.capture->reference_path.push_back(
@@ -908,7 +908,9 @@ int execute_merge(const MergeCliOptions &o, Context &ctx) {
 
 } // namespace
 
-int run_clearance(const ClearanceCliOptions &o, Context &ctx) { return execute(o, ctx); }
+int run_clearance(const ClearanceCliOptions &o, Context &ctx) {
+    return execute(o, ctx);
+}
 
 void add_clearance_command(CLI::App &app, Context &ctx) {
     auto o = std::make_shared<ClearanceCliOptions>();

@@ -700,10 +700,12 @@ TEST(ClearanceSidetrack, DeepestCommonPointClosedForm) {
 // one-well run of the hand-built survey "KOP, then the well's stations below it" tied on at the
 // KOP with zero covariance (Rev 4 clearance-set model; exact up to rounding).
 TEST(ClearanceSidetrack, DeepestCommonPointAtAnInterpolatedKop) {
-    const ToolModel model = io::load_model_file(source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml"));
+    const ToolModel model =
+        io::load_model_file(source_path(kData + "iscwsa-mwd-rev4-clearance-set.yaml"));
     std::ifstream none;
     const Survey parent =
-        io::read_survey_csv_file(source_path(kData + "surveys/reference-well.csv"), none, {}).survey;
+        io::read_survey_csv_file(source_path(kData + "surveys/reference-well.csv"), none, {})
+            .survey;
     const Survey own =
         io::read_survey_csv_file(source_path(kData + "programs/sidetrack.csv"), none, {}).survey;
     const WellTools tools(model);
@@ -739,7 +741,8 @@ TEST(ClearanceSidetrack, DeepestCommonPointAtAnInterpolatedKop) {
     const WellResult ha = by_hand(parent), hb = by_hand(own);
     ASSERT_EQ(ha.rows.size(), kp.rows_a.size());
     ASSERT_EQ(hb.rows.size(), kp.rows_b.size());
-    for (const auto &[got, want] : {std::pair{&kp.rows_a, &ha.rows}, std::pair{&kp.rows_b, &hb.rows}})
+    for (const auto &[got, want] :
+         {std::pair{&kp.rows_a, &ha.rows}, std::pair{&kp.rows_b, &hb.rows}})
         for (std::size_t j = 0; j < want->size(); ++j) {
             EXPECT_EQ((*got)[j].md, (*want)[j].md);
             expect_cov_near((*got)[j].cov, (*want)[j].cov, 1e-12,
@@ -797,9 +800,10 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
     EXPECT_NEAR(cell(t, 0, "sf"), -(hole + 0.3) / (3.5 * 0.5), 1e-9);
 
     // eou run on the hand-built surveys from the KOP.
-    const std::string params = "# azimuth_reference: grid\n# convergence_deg: 0\n# declination_deg: "
-                               "0\n# dip_deg: 70\n# btotal_nt: 50000\n# gravity_mps2: 9.80665\n# "
-                               "latitude_deg: 60\n";
+    const std::string params =
+        "# azimuth_reference: grid\n# convergence_deg: 0\n# declination_deg: "
+        "0\n# dip_deg: 70\n# btotal_nt: 50000\n# gravity_mps2: 9.80665\n# "
+        "latitude_deg: 60\n";
     auto from_kop = [&](const std::string &name, const std::string &src) {
         std::ifstream none;
         const Survey s = io::read_survey_csv_file(src, none, {}).survey;
@@ -813,7 +817,8 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
         EXPECT_EQ(run.exit_code, 0) << run.err;
         return parse_csv_text(run.out);
     };
-    const CsvTable ha = from_kop("ref-from-kop.csv", source_path(kData + "surveys/reference-well.csv"));
+    const CsvTable ha =
+        from_kop("ref-from-kop.csv", source_path(kData + "surveys/reference-well.csv"));
     const CsvTable hb = from_kop("st-from-kop.csv", dir + "sidetrack.csv");
     auto find_md = [&](const CsvTable &h, double md) {
         for (std::size_t j = 0; j < h.rows.size(); ++j)
@@ -823,10 +828,9 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
         return std::size_t{0};
     };
     auto pcr = [&](const CsvTable &h, std::size_t j, const double u[3]) {
-        const double c[3][3] = {
-            {cell(h, j, "cov_nn"), cell(h, j, "cov_ne"), cell(h, j, "cov_nv")},
-            {cell(h, j, "cov_ne"), cell(h, j, "cov_ee"), cell(h, j, "cov_ev")},
-            {cell(h, j, "cov_nv"), cell(h, j, "cov_ev"), cell(h, j, "cov_vv")}};
+        const double c[3][3] = {{cell(h, j, "cov_nn"), cell(h, j, "cov_ne"), cell(h, j, "cov_nv")},
+                                {cell(h, j, "cov_ne"), cell(h, j, "cov_ee"), cell(h, j, "cov_ev")},
+                                {cell(h, j, "cov_nv"), cell(h, j, "cov_ev"), cell(h, j, "cov_vv")}};
         double q = 0;
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b)
@@ -890,11 +894,11 @@ TEST(ClearanceSidetrack, ProgramReferenceWithSurveyOffsets) {
                 out += line + "\n";
         return out;
     };
-    const auto csv = run_cli({"clearance", "--reference",
-                              source_path(kData + "surveys/reference-well.csv"), "--offset", glob,
-                              "--model", model});
-    const auto prog = run_cli({"clearance", "--reference", dir + "reference.program.yaml",
-                               "--offset", glob});
+    const auto csv =
+        run_cli({"clearance", "--reference", source_path(kData + "surveys/reference-well.csv"),
+                 "--offset", glob, "--model", model});
+    const auto prog =
+        run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset", glob});
     ASSERT_LE(csv.exit_code, 1) << csv.err;
     ASSERT_EQ(prog.exit_code, csv.exit_code) << prog.err;
     ASSERT_GT(rows_of(csv.out).size(), 1000u);
@@ -930,13 +934,16 @@ TEST(ClearanceSidetrack, ProgramReferenceWithSurveyOffsets) {
         << own.err;
     // A sidetrack of another well, a program that is not a sidetrack, a CSV reference.
     const std::string other = eou::test::scratch_dir() + "other.program.yaml";
-    eou::test::write_file(other, "program_format: 1\nsurvey: " + source_path(kData + "surveys/01-well.csv") +
-                                     "\nlegs:\n  - {model: " + model + ", to_md: end}\n");
+    eou::test::write_file(
+        other, "program_format: 1\nsurvey: " + source_path(kData + "surveys/01-well.csv") +
+                   "\nlegs:\n  - {model: " + model + ", to_md: end}\n");
     const std::string st_other = eou::test::scratch_dir() + "st-other.program.yaml";
     eou::test::write_file(st_other, "program_format: 1\nparent: other.program.yaml\nkop_md: 900\n"
-                                    "survey: " + dir + "sidetrack.csv\nlegs:\n  - {model: " +
-                                        model + ", to_md: end}\n");
-    auto r = run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset", st_other});
+                                    "survey: " +
+                                        dir + "sidetrack.csv\nlegs:\n  - {model: " + model +
+                                        ", to_md: end}\n");
+    auto r =
+        run_cli({"clearance", "--reference", dir + "reference.program.yaml", "--offset", st_other});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("st-other.program.yaml:2:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("not of the reference"), std::string::npos) << r.err;
