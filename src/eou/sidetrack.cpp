@@ -1,5 +1,6 @@
 // Sidetracks: see sidetrack.hpp. docs/survey-program.md §5; docs/error-model.md §1.3 (the
-// minimum-curvature interpolation of the direction at the KOP).
+// minimum-curvature interpolation of the direction at the KOP); docs/clearance.md §2.3 (the
+// deepest common point: each well below the KOP run as tied on there with zero covariance).
 #include "eou/sidetrack.hpp"
 
 #include "eou/error.hpp"
