@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -234,14 +235,24 @@ int execute(const ReportCliOptions &o, Context &ctx) {
     // Anti-collision: `eou clearance --reference SURVEY1 --offset ... --model MODEL1`, the same
     // call (docs/clearance.md); the report draws its outcome.
     if (!o.offsets.empty()) {
-        if (o.surveys.empty() || o.models.empty())
+        // A first --program whose survey: is the first --survey is the reference program
+        // (its sidetracks may then be offsets, docs/clearance.md §2.3).
+        std::string ref_program;
+        if (!o.programs.empty() && !o.surveys.empty()) {
+            const ProgramSpec spec = read_program_spec(o.programs.front(), {});
+            std::error_code ec;
+            if (!spec.file.survey.empty() &&
+                std::filesystem::equivalent(spec.file.survey, o.surveys.front(), ec))
+                ref_program = o.programs.front();
+        }
+        if (o.surveys.empty() || (o.models.empty() && ref_program.empty()))
             throw InputError({"--offset", 0, 0, ""},
                              "needs --survey (the first is the reference well) and --model (the "
-                             "first is every well's model)");
+                             "first is every well's model) or a --program of that survey");
         ClearanceCliOptions co;
-        co.reference = o.surveys.front();
+        co.reference = ref_program.empty() ? o.surveys.front() : ref_program;
         co.offsets = o.offsets;
-        co.model = o.models.front();
+        co.model = o.models.empty() ? std::string() : o.models.front();
         co.policy = o.clearance_policy;
         co.well = o.well;
         ClearanceOutcome out;

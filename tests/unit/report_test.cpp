@@ -228,6 +228,21 @@ TEST(Report, AntiCollisionSectionGoldenAndVerdict) {
     eou::test::write_file(pol, "stop: 0.4\ncaution: 1.5\n");
     EXPECT_EQ(clearance({o1, o3}, pol).exit_code, 0);
     EXPECT_EQ(report({o1, o3}, pol).exit_code, 0);
+    // The reference as its program (its survey is the first --survey): its sidetrack as an
+    // offset, as eou clearance --reference PROGRAM --offset SIDETRACK computes it.
+    const std::string prog = data + "programs/reference.program.yaml";
+    const std::string side = data + "programs/sidetrack.program.yaml";
+    const auto rs = run_cli({"report", "--program", prog, "--survey", ref, "--offset", side,
+                             "--date", "2026-01-01", "--output", out});
+    const auto cs = run_cli({"clearance", "--reference", prog, "--offset", side});
+    ASSERT_EQ(cs.exit_code, 1) << cs.err;
+    EXPECT_EQ(rs.exit_code, 1) << rs.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(cs.out, m, sum)) << cs.out;
+    const std::string html_side = read_file(out);
+    EXPECT_NE(html_side.find("<td>" + m[1].str() + "</td><td>" + m[2].str() + "</td>"),
+              std::string::npos);
+    EXPECT_NE(html_side.find("deepest common point"), std::string::npos);
     // Without a survey to be the reference: refused.
     EXPECT_EQ(run_cli({"report", "--model", model, "--offset", o1, "--output", out}).exit_code, 2);
 }
