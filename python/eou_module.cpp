@@ -1152,12 +1152,11 @@ void fill_table(ClearanceResult& out, const std::vector<std::string>& names,
     out.data["status"] = np.attr("array")(status_col, "object");
 }
 
-// A well and its sidetrack (docs/clearance.md §2.3), as `eou clearance --reference-program R
-// --offset-program S` (cmd_clearance.cpp execute_sidetrack): `off` kicks off from `ref`; the
-// pair's stations at and below the last shared one, SharedWellPair's relative covariance when
-// `correlated` (shared_pair_rows, src/eou/clearance.hpp).
+// A well and its sidetrack (docs/clearance.md §2.3), as `eou clearance --reference R.yaml
+// --offset S.yaml`: `off` kicks off from `ref`; σ_S per `mode` (eou::sidetrack_pair_rows,
+// src/eou/clearance.hpp, the function the CLI calls).
 Evaluated clearance_sidetrack(const Program& ref, const Program& off,
-                              const eou::ClearanceOptions& co, const std::string& ref_diameter, const std::string& off_diameter,
+                              const eou::ClearanceOptions& co, eou::PairSigma mode, const std::string& ref_diameter, const std::string& off_diameter,
                               double& ref_radius) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -1187,17 +1186,12 @@ Evaluated clearance_sidetrack(const Program& ref, const Program& off,
             .metres;
     const eou::io::HoleDiameter off_d =
         eou::io::hole_diameter(w.survey, off.survey, off_diameter, "offset_diameter");
-    const std::size_t m = w.kop_interpolated ? w.kop_index - 1 : w.kop_index;
-    if (m < 1)
-        throw eou::InputError(off.kop_where,
-                              "the kick-off is above the parent's first station below its tie-on; "
-                              "expected a KOP at or below it");
     const eou::RunSettings rs;
-    const eou::SharedWellPair pair(ref_tools, ref_survey, w.tools, w.survey, m, rs);
-    e.pair.rows =
-        eou::shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d.metres, co.correlated, co);
-    for (std::size_t i = 0; i < e.pair.rows.size(); ++i)
-        if (e.pair.rows[i].sf < e.pair.rows[e.pair.min_row].sf) e.pair.min_row = i;
+    eou::SidetrackPairRows pr = eou::sidetrack_pair_rows(
+        ref_tools, ref_survey, w, rs, slot, 0.5 * ref_d, 0.5 * off_d.metres, mode, off.kop_where, co);
+    for (auto& x : pr.warnings) e.warnings.push_back(std::move(x));
+    e.pair.rows = std::move(pr.rows);
+    e.pair.min_row = pr.min_row;
     e.radius = 0.5 * off_d.metres;
     e.diameter_source = off_d.source;
     ref_radius = 0.5 * ref_d;
@@ -1224,8 +1218,8 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
                           const py::object& offset_model, double k, double sigma_pa,
                           double surface_margin, std::optional<std::string> reference_diameter,
                           std::optional<std::string> offset_diameter, const std::string& scan,
-                          double step, bool correlated, double sf_cutoff, bool prune,
-                          const py::object& policy_in) {
+                          double step, bool correlated, bool independent, double sf_cutoff,
+                          bool prune, const py::object& policy_in) {
     check_param("k", k, 0, true, 100);
     check_param("sigma_pa", sigma_pa, 0, true, 1000);
     check_param("surface_margin", surface_margin, 0, false, 1000);
@@ -1269,12 +1263,20 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
             throw eou::InputError({"reference", 0, 0, "reference"},
                                   "a well and its sidetrack are evaluated at stations in 3-D "
                                   "only; expected no step, scan or sf_cutoff");
+        if (correlated && independent)
+            throw eou::InputError({"independent", 0, 0, "independent"},
+                                  "correlated and independent exclude each other; expected at "
+                                  "most one (neither: the deepest common point)");
+        const eou::PairSigma mode = correlated    ? eou::PairSigma::Shared
+                                    : independent ? eou::PairSigma::Independent
+                                                  : eou::PairSigma::DeepestCommonPoint;
         const Program& rp = reference.cast<const Program&>();
         const Program& op = offsets_in.cast<const Program&>();
         ClearanceResult out;
         double ref_radius = 0;
         const std::vector<Evaluated> results = {clearance_sidetrack(
-            rp, op, co, reference_diameter.value_or(""), offset_diameter.value_or(""), ref_radius)};
+            rp, op, co, mode, reference_diameter.value_or(""), offset_diameter.value_or(""),
+            ref_radius)};
         fill_table(out, {op.file}, results, policy);
         py::dict p;
         p["k"] = k;
@@ -1283,6 +1285,9 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
         p["scan"] = scan;
         p["step"] = step;
         p["correlated"] = correlated;
+        p["sigma_combination"] = mode == eou::PairSigma::Shared        ? "shared sources removed"
+                                 : mode == eou::PairSigma::Independent ? "independent wells"
+                                                                       : "deepest common point";
         p["sf_cutoff"] = sf_cutoff;
         p["reference"] = rp.file;
         p["reference_hole_radius"] = ref_radius;
@@ -1618,15 +1623,16 @@ PYBIND11_MODULE(eou, m) {
           py::arg("offset_model") = py::none(), py::arg("k") = 3.5, py::arg("sigma_pa") = 0.5,
           py::arg("surface_margin") = 0.3, py::arg("reference_diameter") = py::none(),
           py::arg("offset_diameter") = py::none(), py::arg("scan") = "3d", py::arg("step") = 0.0,
-          py::arg("correlated") = false, py::arg("sf_cutoff") = 0.0, py::arg("prune") = true,
-          py::arg("policy") = py::none(),
+          py::arg("correlated") = false, py::arg("independent") = false,
+          py::arg("sf_cutoff") = 0.0, py::arg("prune") = true, py::arg("policy") = py::none(),
           "ISCWSA separation factor between a reference well and its offsets, as `eou "
           "clearance` (docs/clearance.md): reference and offsets are survey CSV paths or "
           "eou.Survey objects read by eou.read_survey (metadata slot_north_m, slot_east_m, "
           "hole_diameter); diameters as text with unit ('8.5in', '216mm') override the "
           "metadata; scan 3d | horizontal | normal-plane; step m (0: reference stations); "
           "policy None (stop 1.0, caution 1.5), a dict {name: SF} with 'stop', or a policy "
-          "file. The GIL is released while the wells are evaluated.");
+          "file. A program and its sidetrack (two eou.Program): the deepest common point by "
+          "default, independent=True or correlated=True as --independent / --correlated. The GIL is released while the wells are evaluated.");
     m.def("model_from_datasheet", &model_from_datasheet, py::arg("path"),
           "The model `eou model from-datasheet` builds from a datasheet YAML (datasheet_format: 1).");
 }

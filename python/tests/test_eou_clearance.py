@@ -385,11 +385,12 @@ def test_without_pandas(monkeypatch):
 SIDE = CLEAR / "sidetrack"
 
 
-@pytest.mark.parametrize("correlated", [False, True])
-def test_sidetrack_clearance_equals_cli(correlated):
+@pytest.mark.parametrize("mode", ["deepest", "independent", "correlated"])
+def test_sidetrack_clearance_equals_cli(mode):
     parent, st = str(SIDE / "parent.program.yaml"), str(SIDE / "st1.program.yaml")
-    got = eou.clearance(eou.read_program(parent), eou.read_program(st), correlated=correlated)
-    flags = ["--correlated"] if correlated else []
+    got = eou.clearance(eou.read_program(parent), eou.read_program(st),
+                        correlated=mode == "correlated", independent=mode == "independent")
+    flags = {"deepest": [], "independent": ["--independent"], "correlated": ["--correlated"]}[mode]
     text = cli_text("clearance", "--reference-program", parent, "--offset-program", st, *flags,
                     ok=(0, 1))
     check_clearance(got, text)
@@ -408,6 +409,8 @@ def test_sidetrack_clearance_errors():
         eou.clearance(parent, st, eou.load_model(MODEL))
     with pytest.raises(eou.InputError):
         eou.clearance(parent, REF)
+    with pytest.raises(eou.InputError):
+        eou.clearance(parent, st, correlated=True, independent=True)
 
 
 def test_sidetrack_kop_outside_parent_is_input_error(tmp_path):

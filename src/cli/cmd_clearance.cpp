@@ -558,8 +558,6 @@ bool same_file(const std::string &a, const std::string &b) {
 }
 
 // How σ_S is combined for a well and its sidetrack (docs/clearance.md §2.3).
-enum class PairSigma { DeepestCommonPoint, Independent, Shared };
-
 PairSigma pair_sigma(const ClearanceCliOptions &o) {
     return o.correlated    ? PairSigma::Shared
            : o.independent ? PairSigma::Independent
@@ -595,49 +593,30 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
                                        "--reference-diameter");
     const double off_d = hole_diameter(off.well.survey, off_spec.file.survey, o.offset_diameter,
                                        "--offset-diameter");
-    const std::size_t m = off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
     const double kop_md = off.well.survey.md[off.well.kop_index];
+    // The last station the two wells share (the parent station at or above the KOP).
+    const std::size_t m = off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
     RunSettings rs;
     rs.cli = o.well.parameters();
     rs.propagation.time = o.well.time_base();
     OffsetResult r;
     const PairSigma mode = pair_sigma(o);
-    if (mode == PairSigma::DeepestCommonPoint) {
-        const KickOffPair kp = deepest_common_point(ref_tools, ref_survey, off.well, rs);
-        for (const auto &w : kp.warnings)
-            ctx.warn(w);
-        r.pair.rows =
-            station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, 0.5 * ref_d, 0.5 * off_d, {}, co);
-        if (o.capture && o.capture->reference_path.empty())
-            for (const StationRow &a : kp.rows_a)
-                o.capture->reference_path.push_back(
-                    {slot[0] + a.north, slot[1] + a.east, slot[2] + a.tvd});
-        if (o.capture)
-            for (const StationRow &b : kp.rows_b)
-                r.path.push_back({slot[0] + b.north, slot[1] + b.east, slot[2] + b.tvd});
-    } else {
-        if (m < 1)
-            throw InputError(off_spec.file.kop_where,
-                             "the kick-off is above the parent's first station below its tie-on; "
-                             "expected a KOP at or below it");
-        const SharedWellPair pair(ref_tools, ref_survey, off.well.tools, off.well.survey, m, rs);
-        r.pair.rows =
-            shared_pair_rows(pair, slot, 0.5 * ref_d, 0.5 * off_d, mode == PairSigma::Shared, co);
-        if (o.capture && o.capture->reference_path.empty())
-            for (const StationRow &a : pair.rows_a())
-                o.capture->reference_path.push_back(
-                    {slot[0] + a.north, slot[1] + a.east, slot[2] + a.tvd});
-        if (o.capture)
-            for (std::size_t k = m; k < pair.rows_b().size(); ++k) {
-                const StationRow &b = pair.rows_b()[k];
-                r.path.push_back({slot[0] + b.north, slot[1] + b.east, slot[2] + b.tvd});
-            }
-    }
+    SidetrackPairRows pr = sidetrack_pair_rows(ref_tools, ref_survey, off.well, rs, slot,
+                                               0.5 * ref_d, 0.5 * off_d, mode,
+                                               off_spec.file.kop_where, co);
+    for (const auto &w : pr.warnings)
+        ctx.warn(w);
+    r.pair.rows = std::move(pr.rows);
+    r.pair.min_row = pr.min_row;
+    if (o.capture && o.capture->reference_path.empty())
+        for (const StationRow &a : pr.path_a)
+            o.capture->reference_path.push_back(
+                {slot[0] + a.north, slot[1] + a.east, slot[2] + a.tvd});
+    if (o.capture)
+        for (const StationRow &b : pr.path_b)
+            r.path.push_back({slot[0] + b.north, slot[1] + b.east, slot[2] + b.tvd});
     r.radius = 0.5 * off_d;
     r.stations = off.well.survey.size();
-    for (std::size_t i = 0; i < r.pair.rows.size(); ++i)
-        if (r.pair.rows[i].sf < r.pair.rows[r.pair.min_row].sf)
-            r.pair.min_row = i;
     const std::string who = named ? " (sidetrack " + off_program + ")" : "";
     switch (mode) {
     case PairSigma::DeepestCommonPoint:

@@ -887,4 +887,33 @@ std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec
                              o);
 }
 
+SidetrackPairRows sidetrack_pair_rows(const WellTools &parent_tools, const Survey &parent,
+                                      const SidetrackWell &side, const RunSettings &settings,
+                                      const Vec3 &slot, double radius_a, double radius_b,
+                                      PairSigma mode, const SourceLocation &kop_where,
+                                      const ClearanceOptions &o) {
+    SidetrackPairRows out;
+    if (mode == PairSigma::DeepestCommonPoint) {
+        KickOffPair kp = deepest_common_point(parent_tools, parent, side, settings);
+        out.warnings = std::move(kp.warnings);
+        out.rows = station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, radius_a, radius_b, {}, o);
+        out.path_a = std::move(kp.rows_a);
+        out.path_b = std::move(kp.rows_b);
+    } else {
+        const std::size_t m = side.kop_interpolated ? side.kop_index - 1 : side.kop_index;
+        if (side.kop_index == 0 || m < 1)
+            throw InputError(kop_where,
+                             "the kick-off is above the parent's first station below its tie-on; "
+                             "expected a KOP at or below it");
+        const SharedWellPair pair(parent_tools, parent, side.tools, side.survey, m, settings);
+        out.rows = shared_pair_rows(pair, slot, radius_a, radius_b, mode == PairSigma::Shared, o);
+        out.path_a = pair.rows_a();
+        out.path_b.assign(pair.rows_b().begin() + static_cast<std::ptrdiff_t>(m),
+                          pair.rows_b().end());
+    }
+    for (std::size_t i = 0; i < out.rows.size(); ++i)
+        if (out.rows[i].sf < out.rows[out.min_row].sf) out.min_row = i;
+    return out;
+}
+
 } // namespace eou

@@ -30,6 +30,9 @@
 namespace eou {
 
 class SharedWellPair;
+struct SidetrackWell;
+struct WellTools;
+struct RunSettings;
 
 using Vec3 = std::array<double, 3>; // N, E, V (m)
 
@@ -205,6 +208,29 @@ std::vector<ClearanceRow> station_pair_rows(const std::vector<StationRow> &ra, s
 std::vector<ClearanceRow> shared_pair_rows(const SharedWellPair &pair, const Vec3 &slot,
                                            double radius_a, double radius_b, bool shared,
                                            const ClearanceOptions &o);
+
+// How σ_S combines the two wells of a parent/sidetrack pair (docs/clearance.md §2.3):
+// DeepestCommonPoint (default) -- both wells' covariances zeroed at the kick-off and propagated
+// from there; Independent -- PCR_A² + PCR_B² of the full wells; Shared -- uᵀ C_rel u with the
+// shared sources removed (SharedWellPair).
+enum class PairSigma { DeepestCommonPoint, Independent, Shared };
+
+// The rows of a parent (tools, survey) against its sidetrack `side` (make_sidetrack), both at
+// `slot`, hole radii R_A, R_B, with σ_S per `mode`; also the two wells' station rows (site
+// frame minus slot) from the first row on, for plots. One code path for every caller (the CLI,
+// the report, the Python module). InputError at `kop_where` when the kick-off is above the
+// parent's first station below its tie-on (SharedWellPair's modes need one shared station).
+struct SidetrackPairRows {
+    std::vector<ClearanceRow> rows;
+    std::size_t min_row = 0;
+    std::vector<StationRow> path_a, path_b;
+    std::vector<std::string> warnings;
+};
+SidetrackPairRows sidetrack_pair_rows(const WellTools &parent_tools, const Survey &parent,
+                                      const SidetrackWell &side, const RunSettings &settings,
+                                      const Vec3 &slot, double radius_a, double radius_b,
+                                      PairSigma mode, const SourceLocation &kop_where,
+                                      const ClearanceOptions &o);
 
 // SF, MASD and separation from D, σ_S and the constants (finite for D = 0).
 void separation_rule(ClearanceRow &row, const ClearanceOptions &o);
