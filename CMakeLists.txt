@@ -238,6 +238,7 @@ if(EOU_BUILD_TESTS)
     tests/unit/geomag_test.cpp
     tests/unit/grid_convergence_test.cpp
     tests/unit/gyro_published_test.cpp
+    tests/unit/gyro_spe90408_test.cpp
     tests/unit/gyro_test.cpp
     tests/unit/inclinometer_test.cpp
     tests/unit/iscwsa_conformance_test.cpp

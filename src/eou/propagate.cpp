@@ -49,7 +49,8 @@ void Propagator::Impl::compute(std::size_t first, std::size_t count) {
         case Kind::Xcla: eval_xcl(pl, first, count); break;
         case Kind::Recurrence: eval_recurrence(pl, first, count); break;
         }
-        if (pl.kind == Kind::Pointwise && pl.term->carry != Carry::None)
+        if ((pl.kind == Kind::Pointwise || pl.kind == Kind::Formula) &&
+            pl.term->carry != Carry::None)
             apply_carry(pl, first, count);
         else
             apply_active_range(pl, count);

@@ -290,6 +290,8 @@ struct Propagator::Impl {
 
     void eval_point(Weighting w, double pmd, double ptvd, double pinc, double pazi, double& owd,
                     double& owi, double& owa) const;
+    void eval_formula_point(Plan& pl, double pmd, double ptvd, double pinc, double pazi,
+                            double& owd, double& owi, double& owa);
     void apply_carry(Plan& pl, std::size_t first, std::size_t count);
     void apply_active_range(const Plan& pl, std::size_t count);
 

@@ -36,6 +36,14 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
                            const char* flag, const char* key) {
             if (!v) note_missing(missing, t, what, flag, key);
         };
+        auto check_carry = [](const ErrorTerm& term) {
+            if (term.carry == Carry::FreezeAboveMax && !term.active_inc_max)
+                throw ModelError(format_location(term.where) + ": term " + term.code +
+                                 ": carry: freeze_above_max needs active_inc.max");
+            if (term.carry == Carry::InitOnly && !term.active_inc_min)
+                throw ModelError(format_location(term.where) + ": term " + term.code +
+                                 ": carry: init_only needs active_inc.min");
+        };
         switch (t.weighting) {
         case Weighting::XCLH:
             pl.kind = Kind::Xclh;
@@ -74,6 +82,9 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
                 pl.f_east.emplace(make(t.formula.east));
                 pl.f_vert.emplace(make(t.formula.vertical));
             }
+            check_carry(t);
+            // One initialisation error per continuous section (docs/error-model.md §4.6 step 3).
+            pl.split_sections = t.carry == Carry::InitOnly;
             break;
         }
         default:
@@ -96,12 +107,7 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
                                  ": weighting " + std::string(weighting_name(t.weighting)) +
                                  " is not supported here");
             pl.kind = Kind::Pointwise;
-            if (t.carry == Carry::FreezeAboveMax && !t.active_inc_max)
-                throw ModelError(format_location(t.where) + ": term " + t.code +
-                                 ": carry: freeze_above_max needs active_inc.max");
-            if (t.carry == Carry::InitOnly && !t.active_inc_min)
-                throw ModelError(format_location(t.where) + ": term " + t.code +
-                                 ": carry: init_only needs active_inc.min");
+            check_carry(t);
             // One initialisation error per continuous section (docs/error-model.md §4.6 step 3).
             pl.split_sections = t.carry == Carry::InitOnly;
             if (weighting_is_magnetic(t.weighting)) {

@@ -253,6 +253,31 @@ void Propagator::Impl::eval_point(Weighting w, double pmd, double ptvd, double p
     owa = (q0 * lv[0] + q1 * lv[1]) / s_i;
 }
 
+// Weights (wD, wI, wA) of a formula term at one synthetic station (an initialisation point), for
+// a frozen carry (docs/error-model.md §4.6, docs/ipm-yaml.md §5). The previous-station variables
+// keep the values of the last station evaluated; the terms a carry is meant for (gyrocompass
+// weights) do not use them.
+void Propagator::Impl::eval_formula_point(Plan& pl, double pmd, double ptvd, double pinc,
+                                          double pazi, double& owd, double& owi, double& owa) {
+    const double inc1 = std::max(pinc, 1e-6); // as eval_point: wA is taken off the vertical
+    vars.md = pmd;
+    vars.tvd = ptvd;
+    vars.inc = inc1;
+    vars.azt = vars.az = pazi;
+    vars.azm = wrap_two_pi(pazi - declination);
+    owd = pl.f_depth->eval();
+    owi = pl.f_inc->eval();
+    owa = pl.f_azi->eval();
+    if (!std::isfinite(owd) || !std::isfinite(owi) || !std::isfinite(owa)) {
+        char mdt[32];
+        std::snprintf(mdt, sizeof mdt, "%.10g", pmd);
+        throw ModelError(format_location(pl.term->where) +
+                         (pl.term->where.file.empty() ? "" : ": ") + "term " + pl.term->code +
+                         ": the formula is not finite at its initialisation point (MD " + mdt +
+                         " m), so there is no value to carry (docs/error-model.md §4.6)");
+    }
+}
+
 // carry (docs/error-model.md §4.6): freeze_above_max / init_only, replacing the active-range cut.
 void Propagator::Impl::apply_carry(Plan& pl, std::size_t first, std::size_t count) {
     const ErrorTerm& t = *pl.term;
@@ -272,7 +297,10 @@ void Propagator::Impl::apply_carry(Plan& pl, std::size_t first, std::size_t coun
                 xm = well.md(k - 1) + f * (md[j] - well.md(k - 1));
                 xt = well.tvd(k - 1) + f * (tvd[j] - well.tvd(k - 1));
             }
-            eval_point(t.weighting, xm, xt, xi, xa, pl.fwd, pl.fwi, pl.fwa);
+            if (pl.kind == Kind::Formula)
+                eval_formula_point(pl, xm, xt, xi, xa, pl.fwd, pl.fwi, pl.fwa);
+            else
+                eval_point(t.weighting, xm, xt, xi, xa, pl.fwd, pl.fwi, pl.fwa);
             fresh[j] = 1;
         }
         pl.above = above;
