@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -79,18 +80,15 @@ TEST(Spe90408AppendixE, ExampleModelsMatchTheReferenceCovariances) {
     int checked = 0;
     for (const Case& c : all) {
         std::vector<const std::vector<std::string>*> rows;
-        std::string mds;
         for (const auto& r : ref.rows)
             if (r[ref.column("well")] == c.well && r[ref.column("model")] == c.model) {
                 ASSERT_EQ(r[ref.column("unit")], c.unit) << "well " << c.well;
                 rows.push_back(&r);
-                mds += (mds.empty() ? "" : ",") + r[ref.column("md")];
             }
         ASSERT_FALSE(rows.empty()) << "no reference rows for well " << c.well << " model " << c.model;
         const auto res = eou::test::run_cli({"run", "-m", eou::test::source_path(kDir + c.model_file),
-                                             "-s", eou::test::source_path(c.survey), "--stations",
-                                             "md:" + mds, "--columns", "md,cov", "--precision", "12",
-                                             "--output-unit", c.unit});
+                                             "-s", eou::test::source_path(c.survey), "--columns",
+                                             "md,cov", "--precision", "12", "--output-unit", c.unit});
         ASSERT_EQ(res.exit_code, 0) << res.err;
         // Parse the table: md,cov_nn,cov_ee,cov_vv,cov_ne,cov_nv,cov_ev.
         std::map<double, std::map<std::string, double>> got;
@@ -111,9 +109,15 @@ TEST(Spe90408AppendixE, ExampleModelsMatchTheReferenceCovariances) {
                 got[std::stod(f[0])][header[i].substr(4)] = std::stod(f[i]);
         }
         for (const auto* r : rows) {
+            // Table E2's checkpoints are station MDs in whole feet (7102 for the station at
+            // 7102.16 ft, 9398 for 9398.5 ft): the nearest station, within one depth unit.
             const std::string md = (*r)[ref.column("md")];
-            const auto it = got.find(std::stod(md));
-            ASSERT_NE(it, got.end()) << "no output row at MD " << md << " " << c.unit;
+            auto it = got.lower_bound(std::stod(md));
+            if (it == got.end() || (it != got.begin() && std::fabs(std::prev(it)->first - std::stod(md)) <
+                                                             std::fabs(it->first - std::stod(md))))
+                it = std::prev(it);
+            ASSERT_LE(std::fabs(it->first - std::stod(md)), 1.0)
+                << "no station within 1 " << c.unit << " of checkpoint MD " << md;
             for (const char* e : kElements) {
                 const double want = std::stod((*r)[ref.column(e)]);
                 const double have = it->second.at(e);

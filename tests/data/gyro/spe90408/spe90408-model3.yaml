@@ -15,6 +15,11 @@ model:
 parameters:
   inc_min: {value: 0, unit: deg}
   inc_max: {value: 150, unit: deg}
+  # The first station's errors act over the whole first interval (the ISCWSA Rev 5 surface rule,
+  # docs/ipm-yaml.md §3). Required by Appendix E: on the vertical top holes, where only depth,
+  # misalignment and accelerometer terms act, half a first interval leaves Table E2 at 2000 ft
+  # 2.7 ft2 low (docs/gyro-model.md §9).
+  first_station_full_interval: true
   noise_reduction_factor: 0.5
   gyro: {configuration: xy, mode: hybrid, static_end_inc: {value: 17, unit: deg},
          init_inc: {value: 17, unit: deg}, continuous_end_inc: {value: 150, unit: deg},
