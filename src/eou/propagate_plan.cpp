@@ -44,6 +44,15 @@ Propagator::Impl::Impl(const ToolModel& model, const WellGeometry& w, const Well
                 throw ModelError(format_location(term.where) + ": term " + term.code +
                                  ": carry: init_only needs active_inc.min");
         };
+        // A carry freezes a pointwise weight (built-in or formula); XCL vectors and continuous
+        // recurrences have no weight to freeze, so a carry there is refused, not ignored.
+        if (t.carry != Carry::None &&
+            (t.weighting == Weighting::XCLH || t.weighting == Weighting::XCLA ||
+             weighting_is_recurrence(t.weighting)))
+            throw ModelError(format_location(t.where) + (t.where.file.empty() ? "" : ": ") +
+                             "term " + t.code + ": carry is only possible for a built-in "
+                             "pointwise weighting or a formula term (docs/ipm-yaml.md §5); "
+                             "expected no carry on an XCL or continuous-gyro term");
         switch (t.weighting) {
         case Weighting::XCLH:
             pl.kind = Kind::Xclh;

@@ -3,11 +3,12 @@
 // docs/gyro-model.md §9). The data, its provenance and the paper's acceptance criterion are in
 // tests/data/gyro/spe90408/README.md:
 //  - cases.csv: which eou model file runs on which survey, in which output unit (Table E2 is
-//    in ft and ft², the others in m and m²);
+//    in ft and ft², the others in m and m²), and the last MD to run (Model #2 stops before 90°);
 //  - appendix_e_reference.csv: [NN, NE, NV, EE, EV, VV] per table, model and checkpoint MD;
 //  - expected_fail.csv: cells that do not close, with the reason. A listed cell must still
 //    fail, so the list cannot outlive the defect it records.
 // Tolerance (the paper's): within ±1 % of the reference value, or ±2 units where |value| < 200.
+#include "eou/error.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/propagate.hpp"
 #include "eou/units.hpp"
@@ -36,15 +37,34 @@ bool within_paper_tolerance(double got, double ref) {
 }
 
 struct Case {
-    std::string well, model, model_file, survey, unit;
+    std::string well, model, model_file, survey, unit, max_md;
 };
+
+// The survey text, without the stations beyond max_md (empty: all). Example Model #2's z gyro is
+// undefined at 90° (the paper gives no values past it), and eou refuses to run it there.
+std::string survey_text(const Case& c) {
+    const std::string text = eou::test::read_file(eou::test::source_path(c.survey));
+    if (c.max_md.empty()) return text;
+    std::istringstream in(text);
+    std::string line, out;
+    bool header = false;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || !header) {
+            header = header || (!line.empty() && line[0] != '#');
+            out += line + "\n";
+            continue;
+        }
+        if (std::stod(line.substr(0, line.find(','))) <= std::stod(c.max_md)) out += line + "\n";
+    }
+    return out;
+}
 
 std::vector<Case> cases() {
     const auto t = eou::test::read_csv(eou::test::source_path(kDir + "cases.csv"));
     std::vector<Case> out;
     for (const auto& r : t.rows)
         out.push_back({r[t.column("well")], r[t.column("model")], r[t.column("model_file")],
-                       r[t.column("survey")], r[t.column("unit")]});
+                       r[t.column("survey")], r[t.column("unit")], r[t.column("max_md")]});
     return out;
 }
 
@@ -87,8 +107,9 @@ TEST(Spe90408AppendixE, ExampleModelsMatchTheReferenceCovariances) {
             }
         ASSERT_FALSE(rows.empty()) << "no reference rows for well " << c.well << " model " << c.model;
         const auto res = eou::test::run_cli({"run", "-m", eou::test::source_path(kDir + c.model_file),
-                                             "-s", eou::test::source_path(c.survey), "--columns",
-                                             "md,cov", "--precision", "12", "--output-unit", c.unit});
+                                             "-s", "-", "--columns", "md,cov", "--precision", "12",
+                                             "--output-unit", c.unit},
+                                            survey_text(c));
         ASSERT_EQ(res.exit_code, 0) << res.err;
         // Parse the table: md,cov_nn,cov_ee,cov_vv,cov_ne,cov_nv,cov_ev.
         std::map<double, std::map<std::string, double>> got;
@@ -202,6 +223,38 @@ terms:
         if (k > 25 && rb.total.ee[k] > 0) nonzero_above = true;
     }
     EXPECT_TRUE(nonzero_above);
+}
+
+// A carry on a term that has no pointwise weight (a continuous-gyro recurrence, XCL) was accepted
+// and ignored; it is refused, naming the term.
+TEST(Spe90408FormulaCarry, CarryOnARecurrenceIsRefused) {
+    const auto m = eou::io::load_ipm_yaml_string(R"(ipm_format: 1
+model: {id: T, short_name: T, framework: Other}
+parameters:
+  gyro: {configuration: xy, mode: hybrid, static_end_inc: {value: 17, unit: deg},
+         init_inc: {value: 17, unit: deg}, running_speed: {value: 2160, unit: m/hr}}
+terms:
+  - {code: GD, recurrence: {type: drift, factor: xy}, magnitude: 0.5, unit: deg/hr,
+     propagation: S, active_inc: {max: {value: 17, unit: deg}}, carry: freeze_above_max}
+)",
+                                                 "recurrence-carry");
+    eou::WellGeometry g;
+    for (int k = 0; k < 4; ++k) {
+        g.md.push_back(30.0 * k);
+        g.inc.push_back(10.0 * k * eou::units::kDeg);
+        g.azi.push_back(0.5);
+        g.tvd.push_back(29.0 * k);
+    }
+    eou::WellParameters p;
+    p.latitude = 0.5;
+    p.gravity = 9.80665;
+    try {
+        eou::propagate(m, g, p);
+        FAIL() << "a carry on a recurrence term was accepted";
+    } catch (const eou::ModelError& e) {
+        EXPECT_NE(std::string(e.what()).find("term GD: carry is only possible"), std::string::npos)
+            << e.what();
+    }
 }
 
 } // namespace
