@@ -191,3 +191,52 @@ TEST(TableEscaping, OrdinaryTextUnchanged) {
 }
 
 } // namespace
+
+namespace {
+
+using namespace eou::io;
+
+std::string with_trailer(Format format, std::size_t rows) {
+    std::ostringstream out;
+    TableWriter::Options o;
+    o.title = format == Format::Csv ? "" : "Run";
+    TableWriter w(out, format, {"head: one"}, {"md", "qc"}, o);
+    for (std::size_t i = 0; i < rows; ++i) w.row({static_cast<double>(i + 1), std::string("ok")});
+    w.finish({"stations: 2 read", "bell\x07|x"});
+    return out.str();
+}
+
+} // namespace
+
+// Trailing comments (a streamed table's counts, known only at the end): after the rows,
+// marked as the header comments are, one line each; JSON keeps them under "summary".
+TEST(TableTrailer, CsvCommentLinesAfterTheRows) {
+    EXPECT_EQ(with_trailer(Format::Csv, 2),
+              "# head: one\nmd,qc\n1,ok\n2,ok\n# stations: 2 read\n# bell\\x07|x\n");
+    EXPECT_EQ(with_trailer(Format::Csv, 0),
+              "# head: one\nmd,qc\n# stations: 2 read\n# bell\\x07|x\n");
+}
+
+TEST(TableTrailer, MarkdownListAfterTheTable) {
+    EXPECT_EQ(with_trailer(Format::Markdown, 1),
+              "## Run\n\n- head: one\n\n| md | qc |\n|---|---|\n| 1 | ok |\n\n- stations: 2 read\n"
+              "- bell\\x07\\|x\n");
+}
+
+TEST(TableTrailer, JsonSummaryAfterTheRows) {
+    for (std::size_t rows : {0u, 2u}) {
+        const std::string out = with_trailer(Format::Json, rows);
+        nlohmann::json j;
+        ASSERT_NO_THROW(j = nlohmann::json::parse(out)) << out;
+        EXPECT_EQ(j["rows"].size(), rows);
+        ASSERT_EQ(j["summary"].size(), 2u) << out;
+        EXPECT_EQ(j["summary"][0], "stations: 2 read");
+        EXPECT_EQ(j["summary"][1], "bell\x07|x");
+        EXPECT_LT(out.find("\"rows\""), out.find("\"summary\""));
+    }
+    // Without a trailer the document is as before: no "summary" key.
+    std::ostringstream out;
+    TableWriter w(out, Format::Json, {}, {"md"});
+    w.finish();
+    EXPECT_EQ(nlohmann::json::parse(out.str()).count("summary"), 0u);
+}

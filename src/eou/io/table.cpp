@@ -442,8 +442,36 @@ void TableWriter::row(const std::vector<Cell>& cells) {
     end_row();
 }
 
-void TableWriter::finish() {
-    if (format_ == Format::Json) buf_ += rows_ ? "\n  ]\n}\n" : "]\n}\n";
+void TableWriter::finish() { finish({}); }
+
+void TableWriter::finish(const std::vector<std::string>& trailer) {
+    switch (format_) {
+    case Format::Csv:
+        for (const auto& c : trailer) {
+            buf_ += "# ";
+            append_line_safe(buf_, c);
+            buf_ += '\n';
+        }
+        break;
+    case Format::Markdown:
+        if (!trailer.empty()) buf_ += '\n';
+        for (const auto& c : trailer) {
+            buf_ += "- ";
+            append_md(buf_, c);
+            buf_ += '\n';
+        }
+        break;
+    case Format::Json:
+        buf_ += rows_ ? "\n  ]" : "]";
+        if (!trailer.empty()) {
+            buf_ += ",\n  \"summary\": [";
+            for (std::size_t i = 0; i < trailer.size(); ++i)
+                buf_ += (i ? ",\n    " : "\n    ") + json_text(trailer[i]);
+            buf_ += "\n  ]";
+        }
+        buf_ += "\n}\n";
+        break;
+    }
     flush();
 }
 

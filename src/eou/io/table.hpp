@@ -5,6 +5,9 @@
 //   Markdown: "## title", "- comment" lines, a table with `|---|` under the column line.
 //   JSON:     {"title"?, "meta": [comments], "columns": [...], "rows": [{column: value}, ...]},
 //             two-space indentation; numbers rounded to the table's digits, empty cells null.
+// A streamed table whose counts are known only at the end closes with trailing comments
+// (TableWriter::finish(trailer)): CSV "# " lines after the rows, Markdown "- " lines after a
+// blank line, JSON "summary": [...] after "rows".
 // Numbers are written with a fixed number of significant digits (locale-independent,
 // deterministic).
 #pragma once
@@ -74,6 +77,9 @@ public:
     void row(const std::vector<Cell>& cells);
     // Closes the document and flushes; no row may follow.
     void finish();
+    // The same, with trailing comment lines after the rows (one marked line each, escaped as
+    // the header comments are; JSON: a "summary" array after "rows").
+    void finish(const std::vector<std::string>& trailer);
     // Writes the header and the rows completed so far (not a row begun and not ended) to the
     // stream and flushes it (a followed run, row by row).
     void flush_rows();
