@@ -5,7 +5,6 @@
 
 #include "eou/error.hpp"
 #include "eou/geomag.hpp"
-#include "eou/io/atomic_file.hpp"
 #include "eou/io/compass_ipm.hpp"
 #include "eou/io/raw_survey_csv.hpp"
 #include "eou/io/table.hpp"
@@ -112,19 +111,20 @@ int execute(const SurveyOptions& o, Context& ctx) {
             throw ModelError(o.qc_model + ": no accelerometer or magnetometer terms (ABXY-TI1S, ABZ, ASXY-TI1S, "
                              "ASZ, MBXY-TI1S, MBZ, MSXY-TI1S, MSZ) to derive QC limits from");
     }
-    // Following: the header now, each reading as its line arrives; else the whole log.
+    // One station per reading as it is read, in constant memory: the header lines depend only
+    // on the options and the log's metadata; the counts close the table (docs/raw-survey.md §1).
+    // Following, each reading as its line arrives, every row flushed before the next is awaited.
     std::unique_ptr<FollowInput> input;
-    std::unique_ptr<io::RawSurveyReader> followed;
-    io::RawSurveyLog log;
+    std::unique_ptr<io::RawSurveyReader> reader;
     if (o.follow) {
         input = std::make_unique<FollowInput>(o.input, ctx.in, o.idle_timeout);
         FollowInput* in = input.get();
-        followed = std::make_unique<io::RawSurveyReader>(
+        reader = std::make_unique<io::RawSurveyReader>(
             [in](char* dst, std::size_t n) { return in->read_some(dst, n); }, in->name());
-        log = followed->header();
     } else {
-        log = io::read_raw_survey_csv_file(o.input, ctx.in);
+        reader = io::open_raw_survey_csv(o.input, ctx.in);
     }
+    const io::RawSurveyLog log = reader->header();
 
     // Reference: options > log metadata; magnetic values from the model when named.
     WellParameters p;
@@ -188,12 +188,12 @@ int execute(const SurveyOptions& o, Context& ctx) {
         throw InputError({log.source, 0, 0, ""}, "no azimuth sensor: the log has neither magnetometer (bx, by, bz) "
                                                  "nor gyro (wx, wy, wz) columns");
 
-    io::Table t;
+    io::Table t; // the header: title, comments, columns (the rows are streamed)
     t.title = "Survey from raw readings";
     t.comments.push_back(std::string("eou ") + EOU_VERSION + " survey from " + log.source + " (" +
-                         (o.follow ? std::string("followed: one row per station as it arrives")
-                                   : std::to_string(log.readings.size()) + " stations") +
-                         "), axes " + o.axes +
+                         (o.follow ? "followed: one row per station as it arrives"
+                                   : "streamed, one row per station") +
+                         "; counts at the end), axes " + o.axes +
                          (o.specific_force ? ", accelerometer specific force (negated)" : ""));
     t.comments.push_back(std::string("azimuth: ") +
                          (gyro ? "true north, gyrocompassing from the earth-rate components"
@@ -271,55 +271,48 @@ int execute(const SurveyOptions& o, Context& ctx) {
         return true;
     };
     t.significant_digits = 15;
-    if (o.follow) {
-        // Rows as the readings arrive, flushed whenever the input is awaited; -o FILE in place.
-        if (o.reject)
-            t.comments.push_back("rejected: stations that fail QC are not written (counted on "
-                                 "stderr at the end)");
-        TableOutput file(o.output, ctx.out, true);
-        io::TableWriter::Options wo;
-        wo.title = format == io::Format::Csv ? std::string() : t.title;
-        wo.significant_digits = t.significant_digits;
-        io::TableWriter rw(file.stream(), format, t.comments, t.columns, wo);
-        input->before_wait = [&rw] { rw.flush_rows(); };
-        std::size_t written = 0;
-        try {
-            io::RawReading r;
-            std::vector<io::Cell> row;
-            while (followed->next(r))
-                if (station(r, row)) {
-                    rw.row(row);
-                    ++written;
-                }
-        } catch (...) {
+    if (o.reject)
+        t.comments.push_back(
+            "rejected: stations that fail QC are not written (--reject; counted at the end)");
+    // Not following, -o FILE is an io::AtomicFile: it appears only once the last row and the
+    // counts are written (no partial file on an error); on stdout the rows already written (in
+    // 64 KiB blocks) stay. Following, -o FILE is written in place and every row computed before
+    // an error is written out (docs/cli.md "Following a survey").
+    TableOutput file(o.output, ctx.out, o.follow);
+    io::TableWriter::Options wo;
+    wo.title = format == io::Format::Csv ? std::string() : t.title;
+    wo.significant_digits = t.significant_digits;
+    io::TableWriter rw(file.stream(), format, t.comments, t.columns, wo);
+    if (input) input->before_wait = [&rw] { rw.flush_rows(); };
+    std::size_t written = 0;
+    try {
+        io::RawReading r;
+        std::vector<io::Cell> row;
+        while (reader->next(r))
+            if (station(r, row)) {
+                rw.row(row);
+                ++written;
+            }
+    } catch (...) {
+        if (o.follow) {
             rw.flush_rows();
             file.keep_written();
-            throw;
         }
-        rw.finish();
-        file.commit();
-        if (input->timed_out())
-            ctx.err << "eou: no input for " << num(o.idle_timeout, 6)
-                    << " s (--idle-timeout): the run ends here\n";
-        if (failed > 0)
-            ctx.warn(std::to_string(failed) + " of " + std::to_string(total) + " stations failed QC" +
-                     (o.reject ? " and were removed (--reject)" : " (flagged in the qc column)"));
-        if (o.reject && written == 0) throw Error("every station failed QC; nothing left to write");
-        return failed > 0 ? kExitCheckFailed : kExitOk;
+        throw;
     }
-    for (const auto& r : log.readings) {
-        std::vector<io::Cell> row;
-        if (station(r, row)) t.rows.push_back(std::move(row));
-    }
-    if (o.reject) t.comments.push_back("rejected: " + std::to_string(failed) + " of " +
-                                       std::to_string(log.readings.size()) + " stations failed QC and are not written");
-    io::AtomicFile file(o.output, ctx.out);
-    io::write_table(file.stream(), t, format);
+    const std::string counts =
+        "stations: " + std::to_string(total) + " read, " + std::to_string(failed) + " failed QC" +
+        (o.reject ? " and not written (--reject), " + std::to_string(written) + " written"
+                  : failed > 0 ? " (flagged in the qc column)" : "");
+    rw.finish({counts});
     file.commit();
+    if (input && input->timed_out())
+        ctx.err << "eou: no input for " << num(o.idle_timeout, 6)
+                << " s (--idle-timeout): the run ends here\n";
     if (failed > 0)
-        ctx.warn(std::to_string(failed) + " of " + std::to_string(log.readings.size()) + " stations failed QC" +
+        ctx.warn(std::to_string(failed) + " of " + std::to_string(total) + " stations failed QC" +
                  (o.reject ? " and were removed (--reject)" : " (flagged in the qc column)"));
-    if (o.reject && t.rows.empty()) throw Error("every station failed QC; nothing left to write");
+    if (o.reject && written == 0) throw Error("every station failed QC; nothing left to write");
     return failed > 0 ? kExitCheckFailed : kExitOk;
 }
 

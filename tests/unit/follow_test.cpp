@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -440,6 +441,44 @@ TEST(FollowCli, SurveyFollowPipedIntoRunFollowGivesEachRowInTurn) {
                                stations.out);
     ASSERT_EQ(batch.exit_code, 0) << batch.err;
     EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+}
+
+// Without --follow eou survey streams as well (in blocks, not per line): from a pipe that is
+// still open its rows come out long before the input ends, and they equal the rows of the
+// whole log. The log (~2.7 MB) is larger than the blocks the reader reads (1 MiB) and the
+// writer writes (64 KiB), so a command that read the whole log first would write nothing here
+// until stdin closed (the wait's hang guard would fail the test).
+TEST(FollowCli, PlainSurveyWritesRowsBeforeItsInputEnds) {
+    const std::string log = raw_log(45000);
+    std::string head;
+    const auto lines = data_lines(log, head);
+    const std::size_t first = 40000; // written before any row is awaited
+    Eou e({"survey", "-", "--declination", "4"});
+    // One writer: the first lines, then (once a row has been seen, or the wait has given up)
+    // the rest and the end of the input. Stdout is read meanwhile, so neither side can block.
+    std::atomic<bool> go{false};
+    std::thread writer([&] {
+        e.write(head);
+        for (std::size_t k = 0; k < lines.size(); ++k) {
+            if (k == first)
+                while (!go)
+                    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            e.write(lines[k]);
+        }
+        e.close_stdin();
+    });
+    const bool rows_early = e.wait_out([](const std::string &o) { return complete_rows(o) > 0; });
+    const bool counts_early = e.out.find("# stations:") != std::string::npos;
+    go = true;
+    const int code = e.finish();
+    writer.join();
+    EXPECT_TRUE(rows_early) << "no row written while the input was still open";
+    EXPECT_FALSE(counts_early) << "the counts close the table";
+    EXPECT_EQ(code, 0) << e.err;
+    EXPECT_NE(e.out.find("\n# stations: 45000 read, 0 failed QC\n"), std::string::npos);
+    const auto whole = run_cli({"survey", "-", "--declination", "4"}, log);
+    ASSERT_EQ(whole.exit_code, 0) << whole.err;
+    EXPECT_EQ(e.out, whole.out);
 }
 
 } // namespace

@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -288,6 +290,13 @@ std::vector<std::string> data_rows(const std::string& out) {
     return rows;
 }
 
+std::string last_line(const std::string& out) {
+    if (out.empty() || out.back() != '\n') return "(no final newline)";
+    const std::size_t at = out.rfind('\n', out.size() - 2);
+    const std::size_t from = at == std::string::npos ? 0 : at + 1;
+    return out.substr(from, out.size() - from - 1);
+}
+
 std::vector<std::string> fields(const std::string& row) {
     std::vector<std::string> f;
     std::stringstream ss(row);
@@ -333,7 +342,12 @@ TEST(RawSurveyCli, QcHandCases) {
                                    "b=300nT,dip=0.3deg", "--reject"});
     EXPECT_EQ(rj.exit_code, 1);
     EXPECT_EQ(data_rows(rj.out).size(), 2u) << rj.out;
-    EXPECT_NE(rj.out.find("rejected: 2 of 3 stations"), std::string::npos) << rj.out;
+    // The counts close the table (the rows are written as they are read).
+    EXPECT_EQ(last_line(r.out), "# stations: 3 read, 2 failed QC (flagged in the qc column)");
+    EXPECT_EQ(last_line(rj.out),
+              "# stations: 3 read, 2 failed QC and not written (--reject), 1 written");
+    EXPECT_NE(rj.out.find("\n# rejected: stations that fail QC are not written"), std::string::npos)
+        << rj.out;
 }
 
 // --qc-from-model: the exact log passes (zero deviation), a 2000 nT axial offset fails B
@@ -410,4 +424,90 @@ TEST(RawSurveyCli, PipesIntoRun) {
     EXPECT_NEAR(std::stod(last[0]), 600.0, 1e-9);
     EXPECT_NEAR(std::stod(last[1]), 60.0, 1e-9);
     EXPECT_NEAR(std::stod(last[2]), 62.0, 1e-9); // 60 deg magnetic + 2 deg declination
+}
+
+// The pipe and the file give the same stations to eou run: every row and every header line
+// but the survey's name are equal. eou survey's trailing counts line is a comment that the
+// survey reader reads past (docs/cli.md, survey input: '#' lines anywhere).
+TEST(RawSurveyCli, PipeIntoRunEqualsGoingThroughAFile) {
+    const std::string dir = test::temp_dir();
+    std::vector<std::array<double, 4>> st;
+    for (int k = 0; k <= 40; ++k) st.push_back({30.0 * k, 2.0 * k, 40.0 + 2 * k, 13.0 * k});
+    test::write_file(dir + "/tool.csv", "# well: synthetic\n" + log_text(st, 150.0));
+    const std::string eou = "'" + std::string(EOU_BINARY) + "'";
+    const std::string qc = " --declination 2 --btotal 50000 --dip 60 --qc b=300nT";
+    const std::string run =
+        " run --model models/iscwsa-mwd-rev5.yaml --btotal 50000 --dip 60 --declination 2";
+    const std::string cd = "cd '" + std::string(EOU_SOURCE_DIR) + "' && ";
+    const std::string pipe = cd + "set -o pipefail; " + eou + " survey '" + dir + "/tool.csv'" +
+                             qc + " | " + eou + run + " --survey - > '" + dir + "/piped.csv' 2> '" +
+                             dir + "/err.txt'";
+    ASSERT_EQ(std::system(("bash -c \"" + pipe + "\"").c_str()), 0)
+        << test::read_file(dir + "/err.txt");
+    const auto s = test::run_cli({"survey", dir + "/tool.csv", "--declination", "2", "--btotal",
+                                  "50000", "--dip", "60", "--qc", "b=300nT", "-o",
+                                  dir + "/stations.csv"});
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_NE(test::read_file(dir + "/stations.csv").find("\n# stations: 41 read, 0 failed QC\n"),
+              std::string::npos);
+    const std::string file = cd + eou + run + " --survey '" + dir + "/stations.csv' > '" + dir +
+                             "/through-file.csv'";
+    ASSERT_EQ(std::system(file.c_str()), 0);
+    std::string through_file = test::read_file(dir + "/through-file.csv");
+    const std::string name = dir + "/stations.csv";
+    const auto at = through_file.find(name);
+    ASSERT_NE(at, std::string::npos) << through_file;
+    through_file.replace(at, name.size(), "<stdin>");
+    const std::string piped = test::read_file(dir + "/piped.csv");
+    EXPECT_EQ(data_rows(piped).size(), 42u) << piped;
+    EXPECT_EQ(piped, through_file);
+}
+
+// The counts close the table in every format: Markdown after the table, JSON "summary".
+TEST(RawSurveyCli, CountsCloseEveryFormat) {
+    const std::string log = log_text({{{0, 0, 0, 0}}, {{30, 10, 20, 0}}});
+    const auto md = test::run_cli({"survey", "-", "--format", "md"}, log);
+    ASSERT_EQ(md.exit_code, 0) << md.err;
+    const std::string table_end = "| ok |\n\n- stations: 2 read, 0 failed QC\n";
+    ASSERT_GE(md.out.size(), table_end.size());
+    EXPECT_EQ(md.out.substr(md.out.size() - table_end.size()), table_end) << md.out;
+    const auto js = test::run_cli({"survey", "-", "--format", "json"}, log);
+    ASSERT_EQ(js.exit_code, 0) << js.err;
+    const auto j = nlohmann::json::parse(js.out);
+    EXPECT_EQ(j["rows"].size(), 2u);
+    ASSERT_EQ(j["summary"].size(), 1u) << js.out;
+    EXPECT_EQ(j["summary"][0], "stations: 2 read, 0 failed QC");
+}
+
+// A bad row after many good ones: the error names its line; -o FILE leaves no file (nor a
+// temporary) behind; on stdout the rows already written stay, each one complete and equal to
+// the start of the good log's rows, and the counts line is not written.
+TEST(RawSurveyCli, BadRowAfterManyStations) {
+    const std::string dir = test::temp_dir();
+    std::vector<std::array<double, 4>> st;
+    for (int k = 0; k < 3000; ++k) st.push_back({1.0 * k, 0.03 * k, 10.0 + 0.1 * k, 7.0 * k});
+    const std::string good = log_text(st);
+    const std::string bad = good + "3000,0.1,0.1,x,1,1,1\n"; // line 3002
+    test::write_file(dir + "/bad.csv", bad);
+    const auto f = test::run_cli({"survey", dir + "/bad.csv", "-o", dir + "/out.csv"});
+    EXPECT_EQ(f.exit_code, 2) << f.err;
+    EXPECT_NE(f.err.find(dir + "/bad.csv:3002:14: cannot parse \"x\" as a number"),
+              std::string::npos)
+        << f.err;
+    std::size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        files += e.path().filename() != "bad.csv";
+    EXPECT_EQ(files, 0u) << "partial output or temporary left behind";
+
+    const auto out = test::run_cli({"survey", "-"}, bad);
+    EXPECT_EQ(out.exit_code, 2) << out.err;
+    EXPECT_NE(out.err.find("<stdin>:3002:14: cannot parse"), std::string::npos) << out.err;
+    const auto whole = test::run_cli({"survey", "-"}, good);
+    ASSERT_EQ(whole.exit_code, 0) << whole.err;
+    ASSERT_FALSE(out.out.empty()) << "the rows before the bad line were held back";
+    ASSERT_EQ(out.out.back(), '\n');
+    EXPECT_EQ(whole.out.compare(0, out.out.size(), out.out), 0)
+        << "not a prefix of the good log's output";
+    EXPECT_EQ(out.out.find("# stations:"), std::string::npos);
+    EXPECT_LT(data_rows(out.out).size(), data_rows(whole.out).size());
 }

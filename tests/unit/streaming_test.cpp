@@ -353,3 +353,35 @@ TEST(StreamingCli, MillionStationsRunUnderA64MegabyteLimit) {
 }
 
 } // namespace
+
+namespace {
+
+// eou survey streams too: 1 M raw readings held in memory would need ~100 MB for the readings
+// alone (and several times that for the rows); read and written one station at a time, the
+// conversion and the pipe into eou run both finish under 64 MB each.
+TEST(StreamingCli, MillionRawReadingsSurveyPipedIntoRunUnderA64MegabyteLimit) {
+    if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
+    const std::string dir = eou::test::temp_dir();
+    std::string text = "md,gx_g,gy_g,gz_g,bx_nT,by_nT,bz_nT\n";
+    const int n = 1'000'000;
+    text.reserve(static_cast<std::size_t>(n) * 40);
+    // Inclination atan2(sqrt(0.2^2 + 0.1^2), 0.97) = 12.98 deg at every station.
+    for (int k = 0; k < n; ++k) text += std::to_string(k) + ",0.2,0.1,0.97,20000,5000,45000\n";
+    const std::string log = dir + "/big.csv";
+    eou::test::write_file(log, text);
+    text = std::string();
+    const std::string limit = "EOU_MEMORY_LIMIT=64M ";
+    const std::string cmd = "cd " + std::string(EOU_SOURCE_DIR) + " && " + limit + EOU_BINARY +
+                            " survey " + log + " --declination 0 2> " + dir + "/err1 | " + limit +
+                            EOU_BINARY + " run -m models/iscwsa-mwd-rev4.yaml -s - --latitude 50 "
+                            "--btotal 50000 --dip 70 --declination 0 2> " + dir +
+                            "/err2 | tail -n 1 > " + dir + "/last";
+    const int status = std::system(("bash -o pipefail -c '" + cmd + "'").c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 0) << eou::test::read_file(dir + "/err1")
+                                      << eou::test::read_file(dir + "/err2");
+    EXPECT_EQ(eou::test::read_file(dir + "/last").rfind("999999,12.98119", 0), 0u)
+        << eou::test::read_file(dir + "/last");
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace

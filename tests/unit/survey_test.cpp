@@ -170,6 +170,23 @@ TEST(SurveyCsv, UnknownColumnWarningsAreCapped) {
     EXPECT_EQ(io::read_survey_csv(few, "few.csv").warnings.size(), 2u);
 }
 
+// '#' lines are comments anywhere (docs/cli.md, survey input): between rows and after the last
+// one, as `eou survey` closes its table with its counts. A `# key: value` line below the header
+// is kept in the metadata but sets no parameter (those are read above the header only).
+TEST(SurveyCsv, CommentLinesBetweenAndAfterTheRows) {
+    std::istringstream in("# latitude_deg: 60\nmd,inc,azi\n0,0,0\n# a note\n30,2,40\n"
+                          "60,4,41\n# stations: 3 read, 0 failed QC\n# latitude_deg: 10\n");
+    const auto r = io::read_survey_csv(in, "trailer.csv");
+    ASSERT_EQ(r.survey.size(), 3u);
+    EXPECT_DOUBLE_EQ(r.survey.md[2], 60.0);
+    ASSERT_TRUE(r.survey.params.latitude.has_value());
+    EXPECT_DOUBLE_EQ(*r.survey.params.latitude, 60 * units::kDeg);
+    EXPECT_TRUE(r.warnings.empty());
+    ASSERT_EQ(r.survey.metadata.size(), 3u);
+    EXPECT_EQ(r.survey.metadata[1].first, "stations");
+    EXPECT_EQ(r.survey.metadata[1].second, "3 read, 0 failed QC");
+}
+
 // Row-error policies of the streaming reader (survey_csv.hpp RowErrorPolicy): Collect reports
 // every bad row together at the end; Stop throws at the first with its location, after the good
 // rows before it were delivered; Skip reports each bad row and delivers every good one, the MD

@@ -58,6 +58,7 @@ std::vector<std::pair<std::string_view, int>> split(const std::string& line) {
 } // namespace
 
 struct RawSurveyReader::Impl {
+    std::unique_ptr<std::istream> owned; // first: `lines` reads it
     std::istream* in = nullptr;
     LineReader lines;
     bool stop_at_first_error = false;
@@ -74,6 +75,10 @@ struct RawSurveyReader::Impl {
     std::size_t count = 0;
 
     Impl(std::istream& is, const std::string& name) : in(&is), lines(is, name) { start(name); }
+    Impl(std::unique_ptr<std::istream> is, const std::string& name)
+        : owned(std::move(is)), in(owned.get()), lines(*owned, name) {
+        start(name);
+    }
     Impl(LineReader::ReadSome rs, const std::string& name, bool stop)
         : lines(std::move(rs), name), stop_at_first_error(stop) {
         start(name);
@@ -277,6 +282,8 @@ RawSurveyReader::RawSurveyReader(std::istream& in, const std::string& name)
     : impl_(std::make_unique<Impl>(in, name)) {}
 RawSurveyReader::RawSurveyReader(ReadSome read_some, const std::string& name)
     : impl_(std::make_unique<Impl>(std::move(read_some), name, true)) {}
+RawSurveyReader::RawSurveyReader(std::unique_ptr<std::istream> in, const std::string& name)
+    : impl_(std::make_unique<Impl>(std::move(in), name)) {}
 RawSurveyReader::~RawSurveyReader() = default;
 const RawSurveyLog& RawSurveyReader::header() const { return impl_->log; }
 bool RawSurveyReader::next(RawReading& r) { return impl_->next(r); }
@@ -289,11 +296,12 @@ RawSurveyLog read_raw_survey_csv(std::istream& in, const std::string& name) {
     return log;
 }
 
-RawSurveyLog read_raw_survey_csv_file(const std::string& path, std::istream& stdin_stream) {
-    if (path == "-") return read_raw_survey_csv(stdin_stream, "<stdin>");
-    std::ifstream f(path);
-    if (!f) throw InputError({path, 0, 0, ""}, "cannot open the raw survey log");
-    return read_raw_survey_csv(f, path);
+std::unique_ptr<RawSurveyReader> open_raw_survey_csv(const std::string& path,
+                                                     std::istream& stdin_stream) {
+    if (path == "-") return std::make_unique<RawSurveyReader>(stdin_stream, "<stdin>");
+    auto f = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*f) throw InputError({path, 0, 0, ""}, "cannot open the raw survey log");
+    return std::make_unique<RawSurveyReader>(std::move(f), path);
 }
 
 } // namespace eou::io

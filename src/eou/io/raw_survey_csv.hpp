@@ -46,6 +46,8 @@ public:
     using ReadSome = std::function<std::size_t(char* dst, std::size_t n)>;
     RawSurveyReader(std::istream& in, const std::string& name);
     RawSurveyReader(ReadSome read_some, const std::string& name);
+    // Reading `in`, which the reader owns.
+    RawSurveyReader(std::unique_ptr<std::istream> in, const std::string& name);
     ~RawSurveyReader();
     RawSurveyReader(const RawSurveyReader&) = delete;
     RawSurveyReader& operator=(const RawSurveyReader&) = delete;
@@ -56,6 +58,10 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
-RawSurveyLog read_raw_survey_csv_file(const std::string& path, std::istream& stdin_stream);
+// A reader of the log at PATH ("-": `stdin_stream`, named <stdin>) for eou survey, which
+// writes each station as it is read (constant memory). Throws InputError when the file cannot
+// be opened, and the constructor's InputErrors for a bad header.
+std::unique_ptr<RawSurveyReader> open_raw_survey_csv(const std::string& path,
+                                                     std::istream& stdin_stream);
 
 } // namespace eou::io
