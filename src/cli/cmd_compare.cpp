@@ -15,6 +15,7 @@
 #include "eou/io/survey_csv.hpp"
 #include "eou/io/table.hpp"
 #include "eou/tolerance.hpp"
+#include "eou/validity.hpp"
 
 #include <algorithm>
 #include <functional>
@@ -165,6 +166,18 @@ int execute(const CompareCli& o, Context& ctx) {
     t.comments.push_back("units: td, n, e, tvd, horiz_major, first_exceeded_md in " + ou.name +
                          "; worst_utilisation = max over stations of value / limit");
     t.comments.push_back("rows: best first (PASS before FAIL, then lower worst utilisation)");
+    // A row with stations outside its model's validity fails whatever its utilisation: the
+    // tolerance is not shown to hold where the model does not apply (docs/gyro-model.md §6).
+    for (const auto& r : rows)
+        if (r.outside_validity > 0) {
+            const std::string what =
+                r.model + " on " + r.survey + ": " + std::to_string(r.outside_validity) +
+                " station(s) outside the model's validity (" +
+                ValidityCheck::names(r.outside_flags) + "; first at MD " +
+                io::number_text(*r.first_outside_md / ou.metres, 10) + " " + ou.name + ")";
+            t.comments.push_back("validity: " + what + ", verdict FAIL whatever the tolerances");
+            ctx.warn(what + ": verdict FAIL");
+        }
     t.columns = {"model", "survey", "td", "n", "e", "tvd", "horiz_major", "worst_utilisation",
                  "worst_tolerance", "first_exceeded_md", "verdict", "policy"};
     if (o.budget)

@@ -14,6 +14,7 @@
 #include "eou/tolerance.hpp"
 #include "eou/io/table.hpp"
 #include "eou/overlap.hpp"
+#include "eou/validity.hpp"
 
 #include <cmath>
 #include <memory>
@@ -66,7 +67,16 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
             line += "PASS";
         } else {
             all = false;
-            line += "FAIL first exceeded at MD " + io::number_text(*check.first_exceeded_md(), 10) + " m";
+            line += "FAIL";
+            if (const auto md = check.first_exceeded_md())
+                line += " first exceeded at MD " + io::number_text(*md, 10) + " m";
+            // Outside the model's validity the tolerance is not shown to hold (gyro-model.md §6).
+            if (check.outside_validity() > 0)
+                line += std::string(check.first_exceeded_md() ? ";" : ":") + " " +
+                        std::to_string(check.outside_validity()) +
+                        " station(s) outside the model's validity (" +
+                        ValidityCheck::names(check.outside_flags()) + ") from MD " +
+                        io::number_text(*check.first_outside_md(), 10) + " m";
         }
         line += "; worst utilisation " + io::number_text(check.worst(), 4) +
                 (w == std::string::npos ? "" : " (" + tol[w].text + ")");

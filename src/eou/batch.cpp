@@ -3,6 +3,7 @@
 
 #include "eou/io/station_table.hpp"
 #include "eou/units.hpp"
+#include "eou/validity.hpp"
 
 #include <cmath>
 
@@ -116,7 +117,17 @@ HoleRun process_hole(const std::string& hole, const std::vector<std::string>& fi
             h.worst_utilisation = check.worst();
             h.worst_tolerance = o.tolerances[w].text + " at MD " + num(check.outcomes()[w].worst_md, 6);
         }
-        h.verdict = o.tolerances.empty() ? "-" : h.worst_utilisation > 1.0 ? "FAIL" : "pass";
+        // A station outside the model's validity fails the hole whatever its utilisation
+        // (the tolerance is not shown to hold there; docs/gyro-model.md §6).
+        if (!o.tolerances.empty() && check.outside_validity() > 0)
+            h.worst_tolerance += std::string(h.worst_tolerance.empty() ? "" : "; ") +
+                                 std::to_string(check.outside_validity()) +
+                                 " station(s) outside the model's validity (" +
+                                 ValidityCheck::names(check.outside_flags()) + ") from MD " +
+                                 num(*check.first_outside_md(), 6);
+        h.verdict = o.tolerances.empty()                                              ? "-"
+                    : h.worst_utilisation > 1.0 || check.outside_validity() > 0 ? "FAIL"
+                                                                                : "pass";
         run.table = std::move(t);
         run.flags = std::move(flags);
     }

@@ -58,6 +58,9 @@ CompareRow compare_one(const WellTools& tools, const Survey& survey,
     const std::size_t w = check.worst_tolerance();
     if (w != std::string::npos && row.worst > 0) row.worst_tolerance = tolerances[w].text;
     row.first_exceeded_md = check.first_exceeded_md();
+    row.outside_validity = check.outside_validity();
+    row.first_outside_md = check.first_outside_md();
+    row.outside_flags = check.outside_flags();
     row.pass = check.pass();
     return row;
 }

@@ -13,6 +13,7 @@
 #include "eou/survey.hpp"
 #include "eou/tolerance.hpp"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,6 +39,10 @@ struct CompareRow {
     double worst = 0;                      // max over stations and tolerances of value/limit
     std::string worst_tolerance;
     std::optional<double> first_exceeded_md; // m
+    // Stations outside the model's validity (validity.hpp): any one fails the row.
+    std::size_t outside_validity = 0;
+    std::optional<double> first_outside_md; // m
+    std::uint8_t outside_flags = 0;         // ValidityBit union
     bool pass = true;
     std::vector<std::pair<std::string, double>> budget; // term, share of C_NN + C_EE at TD
     std::vector<std::string> warnings;

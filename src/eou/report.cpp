@@ -500,11 +500,19 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                 for (std::size_t ti = 0; ti < in.tolerances.size(); ++ti) {
                     const ToleranceCheck::Outcome &oc = checks[mi].outcomes()[ti];
                     const std::optional<double> &first = oc.first_exceeded_md;
-                    if (first)
+                    // Stations outside the model's validity fail every tolerance
+                    // (docs/gyro-model.md §6): not shown to hold where the model does not apply.
+                    const bool outside = checks[mi].outside_validity() > 0;
+                    if (first || outside)
                         rep.tolerances_met = false;
                     trows.push_back({in.models[mi].label(), in.tolerances[ti].text,
                                      num(oc.worst, 4), first ? fixed(*first, 2) : "—",
-                                     first ? "FAIL" : "PASS"});
+                                     first || !outside
+                                         ? (first ? "FAIL" : "PASS")
+                                         : "FAIL (" +
+                                               std::to_string(checks[mi].outside_validity()) +
+                                               " station(s) outside the model's validity from MD " +
+                                               fixed(*checks[mi].first_outside_md(), 2) + " m)"});
                 }
             doc.table({"model", "tolerance", "worst utilisation", "first exceedance MD (m)",
                        "verdict (" + policy + ")"},

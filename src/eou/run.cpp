@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "eou/parameter_check.hpp"
+#include "eou/validity.hpp"
 
 namespace eou {
 
@@ -68,6 +69,8 @@ struct WellRun::Impl {
     std::optional<LegRunner> legs;   // a survey program
     std::size_t produced = 0;
     bool ended = false;
+    std::vector<ValidityCheck> validity; // per leg (validity.hpp)
+    double last_inc = 0;                 // rad, of the last station produced
 
     static WellPreparer::ProgramLayer layer(const WellTools &t) {
         WellPreparer::ProgramLayer l;
@@ -91,6 +94,8 @@ struct WellRun::Impl {
         for (std::size_t l = 1; l < tools.legs.size(); ++l)
             check_parameters(s.cli, header, *tools.legs[l].model,
                              tools.program ? &tools.well : nullptr, tools.well_source);
+        for (const ToolLeg &leg : tools.legs)
+            validity.emplace_back(*leg.model);
     }
 
     static const WellTools &checked(const WellTools &t) {
@@ -277,6 +282,8 @@ bool WellRun::next(Block &b) {
         }
         require_finite(r.cov, m.source_name, r.line, r.md, r.inc, what);
         r.k_sigma = derive(r.cov, k, m.settings.ellipsoid);
+        r.validity = m.validity[leg].flags(r.index, m.last_inc, r.inc);
+        m.last_inc = r.inc;
     }
     return true;
 }

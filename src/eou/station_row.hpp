@@ -13,6 +13,7 @@
 #include "eou/propagate.hpp"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace eou {
 
@@ -36,6 +37,9 @@ struct StationRow {
     double north = 0, east = 0, tvd = 0;            // m, relative to the tie-on (tvd absolute)
     Cov6 cov;                                       // 1σ, m²
     StationUncertainty k_sigma;                     // derive(cov, K)
+    // Validity rules of its leg's model the station breaks (ValidityBit of validity.hpp:
+    // inc-range, xy-gyrocompass, gyro-continuous); 0 inside the model's validity.
+    std::uint8_t validity = 0;
 };
 
 } // namespace eou

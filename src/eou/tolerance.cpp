@@ -262,6 +262,10 @@ void ToleranceCheck::add(const StationRow& r) {
             o.first_exceeded_value = v;
         }
     }
+    if (r.validity) {
+        if (outside_++ == 0) first_outside_md_ = r.md;
+        outside_flags_ |= r.validity;
+    }
     any_ = true;
 }
 

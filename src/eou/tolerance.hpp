@@ -21,6 +21,7 @@
 #include "eou/station_row.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -118,7 +119,13 @@ public:
     double worst() const; // 0 without tolerances
     // MD of the first station where any tolerance is exceeded.
     std::optional<double> first_exceeded_md() const;
-    bool pass() const { return !first_exceeded_md(); }
+    // Stations outside their model's validity (StationRow::validity != 0): a tolerance is not
+    // shown to hold where the model does not apply, so any such station fails the check.
+    std::size_t outside_validity() const { return outside_; }
+    std::optional<double> first_outside_md() const { return first_outside_md_; } // m
+    std::uint8_t outside_flags() const { return outside_flags_; } // union of the rules broken
+    // Every tolerance met at every station, and every station inside the model's validity.
+    bool pass() const { return !first_exceeded_md() && outside_ == 0; }
 
 private:
     std::vector<Tolerance> tolerances_;
@@ -126,6 +133,9 @@ private:
     DesignReference design_;
     std::vector<Outcome> outcomes_;
     bool any_ = false;
+    std::size_t outside_ = 0;
+    std::optional<double> first_outside_md_;
+    std::uint8_t outside_flags_ = 0;
 };
 
 } // namespace eou

@@ -524,6 +524,34 @@ cases:
     file_contains:
       - file: "{tmp}/r.md"
         contains: ["verdict (capability)", "| PASS |"]
+  # --- verdicts on stations outside the model's validity (docs/gyro-model.md §6): a FAIL whatever
+  # the utilisation. The model is valid to 10 deg; the survey's last 3 stations are 10.3-12.9 deg
+  # and h=5m is met everywhere (utilisation 0.42), so only the validity can fail the verdict.
+  - name: compare-fails-stations-outside-validity
+    args: [compare, -m, tests/cli/models/inc-range.yaml, -s, surveys/thesis-wellbore-2.csv, -t, "h=5m"]
+    exit: 1
+    stdout_contains: ["# validity: X on surveys/thesis-wellbore-2.csv: 3 station(s) outside the model's validity (inc-range; first at MD 16 m), verdict FAIL whatever the tolerances", ",0.4214243906,h=5m,,FAIL,as-built\n"]
+    stderr_contains: ["eou: warning: X on surveys/thesis-wellbore-2.csv: 3 station(s) outside the model's validity (inc-range; first at MD 16 m): verdict FAIL"]
+  - name: compare-passes-inside-validity
+    args: [compare, -m, models/rst-inclinometer-probe.yaml, -s, surveys/thesis-wellbore-2.csv, -t, "h=5m"]
+    exit: 0
+    stdout_contains: [",PASS,as-built\n"]
+  - name: batch-fails-stations-outside-validity
+    args: [batch, surveys/thesis-wellbore-2.csv, --out-dir, "{tmp}/out", -m, tests/cli/models/inc-range.yaml, -t, "h=5m"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/out/summary.csv"
+        contains: [",0.421424,h=5m at MD 20; 3 station(s) outside the model's validity (inc-range) from MD 16,FAIL,as-built,"]
+  - name: report-fails-stations-outside-validity
+    args: [report, -m, tests/cli/models/inc-range.yaml, -s, surveys/thesis-wellbore-2.csv, -t, "h=5m", --date, D, -o, "{tmp}/r.md"]
+    exit: 1
+    file_contains:
+      - file: "{tmp}/r.md"
+        contains: ["| X | h=5m | 0.4214 | — | FAIL (3 station(s) outside the model's validity from MD 16.00 m) |"]
+  - name: overlap-column-fails-stations-outside-validity
+    args: [overlap, -m, tests/cli/models/inc-range.yaml, -s, surveys/thesis-wellbore-2.csv, -s, surveys/thesis-wellbore-2.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=5m"]
+    exit: 1
+    stdout_contains: ["# column 1 tolerances (as-built): FAIL: 3 station(s) outside the model's validity (inc-range) from MD 16 m; worst utilisation 0.4214 (h=5m)"]
   # --- allan (docs/cli.md): why a minimum was not used, RRW or its absence, one unit per plot ---
   - name: allan-says-why-a-minimum-was-not-used
     args: [allan, -i, tests/data/allan-noise/gyro-rrw.csv]

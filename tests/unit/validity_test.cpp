@@ -1,5 +1,8 @@
 // Station validity flags (src/eou/validity.hpp, docs/gyro-model.md §6) on hand-made stations.
 #include "eou/io/ipm_yaml.hpp"
+#include "eou/io/survey_csv.hpp"
+#include "eou/run.hpp"
+#include "eou/tolerance.hpp"
 #include "eou/units.hpp"
 #include "eou/validity.hpp"
 
@@ -7,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -99,4 +104,57 @@ TEST(Validity, StationValidityOfAWell) {
     EXPECT_EQ(f[1], 0);
     EXPECT_EQ(f[2], eou::kValidityIncRange | eou::kValidityXyGyrocompass);
     EXPECT_EQ(f[3], eou::kValidityIncRange);
+}
+
+// The rows of the library façade carry the flags `eou run` writes in its flags column (one
+// rule set for run, compare, report and batch), and a tolerance check fails on any station
+// outside validity however small its utilisation.
+TEST(Validity, RowsCarryTheFlagsAndFailTheToleranceCheck) {
+    const std::string survey = "md,inc,azi\n0,0,0\n300,0,0\n600,30,45\n900,60,45\n1200,88,45\n"
+                               "1230,89.5,45\n1260,90,45\n1290,90,45\n";
+    std::istringstream in(survey);
+    const eou::Survey s = eou::io::read_survey_csv(in, "hi.csv").survey;
+    eou::RunSettings rs;
+    rs.cli.latitude = 60 * kDeg;
+    rs.cli.gravity = 9.80665;
+    const eou::ToolModel m = model_file("models/owsg-gyro-ns.yaml");
+    const eou::WellResult w = eou::run_well(eou::WellTools(m), s, rs);
+    const auto cli = eou::test::run_cli({"run", "--model", "models/owsg-gyro-ns.yaml", "--survey",
+                                         "-", "--latitude", "60", "--gravity", "9.80665"},
+                                        survey);
+    ASSERT_EQ(cli.exit_code, 0) << cli.err;
+    std::vector<std::string> flags;
+    std::istringstream out(cli.out);
+    bool columns = false;
+    for (std::string line; std::getline(out, line);) {
+        if (line.empty() || line[0] == '#') continue;
+        if (!columns) {
+            columns = true;
+            continue;
+        }
+        flags.push_back(line.substr(line.rfind(',') + 1));
+    }
+    ASSERT_EQ(flags.size(), w.rows.size());
+    std::size_t outside = 0;
+    for (std::size_t k = 0; k < w.rows.size(); ++k) {
+        EXPECT_EQ(eou::ValidityCheck::names(w.rows[k].validity), flags[k]) << "station " << k;
+        outside += w.rows[k].validity != 0;
+    }
+    EXPECT_EQ(outside, 3u); // 89.5, 90, 90 deg: above inc_max 89 and within 1 deg of horizontal
+    // A limit no station comes near (utilisation < 1e-30): the verdict still fails.
+    eou::ToleranceCheck check({eou::parse_tolerance("h=1e30m")},
+                              {eou::TolerancePolicy::Capability, eou::HorizontalMetric::SemiMajor});
+    for (const auto& r : w.rows) check.add(r);
+    EXPECT_FALSE(check.first_exceeded_md().has_value());
+    EXPECT_FALSE(check.pass());
+    EXPECT_EQ(check.outside_validity(), 3u);
+    ASSERT_TRUE(check.first_outside_md().has_value());
+    EXPECT_EQ(*check.first_outside_md(), 1230.0);
+    EXPECT_EQ(eou::ValidityCheck::names(check.outside_flags()), "inc-range+xy-gyrocompass");
+    // The same rows inside validity pass.
+    eou::ToleranceCheck first5(
+        {eou::parse_tolerance("h=1e30m")},
+        {eou::TolerancePolicy::Capability, eou::HorizontalMetric::SemiMajor});
+    for (std::size_t k = 0; k < 5; ++k) first5.add(w.rows[k]);
+    EXPECT_TRUE(first5.pass());
 }
