@@ -384,9 +384,8 @@ int execute(const RunOptions& o, Context& ctx) {
                          "gyro-continuous; docs/gyro-model.md §6), empty when valid");
         if (live.active()) columns.push_back("status");
     }
-    std::vector<ValidityCheck> validity;
+    std::vector<ValidityCheck> validity; // per leg, for the --strict message
     for (const ToolLeg& leg : tools.legs) validity.emplace_back(*leg.model);
-    double prev_inc = 0;
 
     // A followed run writes -o FILE in place, row by row (docs/cli.md "Following a survey"):
     // the rows written before an error or an interrupt stay. Otherwise the file is atomic.
@@ -452,8 +451,7 @@ int execute(const RunOptions& o, Context& ctx) {
     while (run.next(b)) {
         for (const StationRow& r : b.rows) {
             const ValidityCheck& vc = validity[r.leg];
-            const std::uint8_t vf = vc.flags(r.index, prev_inc, r.inc);
-            prev_inc = r.inc;
+            const std::uint8_t vf = r.validity; // vc's rules, evaluated by WellRun
             if (vf && o.strict)
                 throw InputError({survey.source, r.line, 0, ""},
                                  "station at MD " + num_text(r.md) + " m, inclination " +

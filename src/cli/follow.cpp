@@ -3,6 +3,7 @@
 
 #include "eou/error.hpp"
 #include "eou/io/table.hpp"
+#include "eou/validity.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -315,6 +316,19 @@ std::string LiveTolerance::status(const StationRow &r, const std::string &source
                               io::number_text(value, 6) + " m > limit " +
                               io::number_text(limit_at(t, r.md), 6) + " m)",
                           t.text});
+    }
+    // Outside the model's validity no tolerance is shown to hold (docs/gyro-model.md §6): the
+    // station fails as compare, report and batch judge it, with one alert at the first.
+    if (r.validity) {
+        cell += (cell.empty() ? "" : "; ") + std::string("outside validity");
+        if (!alerted_validity_) {
+            alerted_validity_ = true;
+            alerts.push_back({source + ":" + std::to_string(r.line) + ": MD " +
+                                  io::number_text(r.md, 10) + " m: outside the model's validity (" +
+                                  ValidityCheck::names(r.validity) +
+                                  "): the tolerances are not shown to hold there",
+                              "validity"});
+        }
     }
     return cell;
 }

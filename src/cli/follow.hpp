@@ -121,13 +121,16 @@ public:
         std::string message; // "MD 812.5 m (survey.csv:40): h=5cm exceeded: ..."
         std::string tolerance;
     };
-    // Status cell of row r (its k_sigma at the run's K); the first exceedances go to `alerts`.
+    // Status cell of row r (its k_sigma at the run's K): "exceeded AXIS=LIMIT ..." and/or
+    // "outside validity" (r.validity != 0); the first exceedance of each limit and the first
+    // station outside validity go to `alerts`.
     std::string status(const StationRow &r, const std::string &source, std::vector<Alert> &alerts);
 
 private:
     std::vector<Tolerance> tolerances_;
     ToleranceRule rule_;
     std::vector<char> alerted_;
+    bool alerted_validity_ = false;
 };
 
 } // namespace eou::cli

@@ -548,6 +548,14 @@ cases:
     file_contains:
       - file: "{tmp}/r.md"
         contains: ["| X | h=5m | 0.4214 | — | FAIL (3 station(s) outside the model's validity from MD 16.00 m) |"]
+  - name: run-tolerance-fails-stations-outside-validity
+    args: [run, -m, tests/cli/models/inc-range.yaml, -s, surveys/thesis-wellbore-2.csv, --tolerance, "h=5m"]
+    exit: 1
+    stdout_contains: ["\n14,", ",,\n16,", ",inc-range,outside validity\n18,", ",inc-range,outside validity\n"]
+    stderr_contains: ["eou: alert: surveys/thesis-wellbore-2.csv:18: MD 16 m: outside the model's validity (inc-range): the tolerances are not shown to hold there"]
+  - name: run-tolerance-passes-inside-validity
+    args: [run, -m, models/rst-inclinometer-probe.yaml, -s, surveys/thesis-wellbore-2.csv, --tolerance, "h=5m"]
+    exit: 0
   - name: overlap-column-fails-stations-outside-validity
     args: [overlap, -m, tests/cli/models/inc-range.yaml, -s, surveys/thesis-wellbore-2.csv, -s, surveys/thesis-wellbore-2.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=5m"]
     exit: 1
