@@ -151,6 +151,7 @@ target_link_libraries(eou_core
 set(EOU_CLI_SOURCES
   src/cli/app.cpp
   src/cli/batch_driver.cpp
+  src/cli/clearance_options.cpp
   src/cli/cmd_allan.cpp
   src/cli/cmd_batch.cpp
   src/cli/cmd_calibrate.cpp

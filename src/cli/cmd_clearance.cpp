@@ -1,6 +1,7 @@
 // eou clearance -- the ISCWSA separation rule between a reference well and its offsets
 // (docs/clearance.md). Options -> eou::evaluate_pair per offset -> one table.
 #include "cli/app.hpp"
+#include "cli/clearance_options.hpp"
 #include "cli/option_range.hpp"
 #include "cli/program_options.hpp"
 #include "cli/well_options.hpp"
@@ -22,7 +23,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <glob.h>
 #include <limits>
 #include <map>
 #include <memory>
@@ -36,218 +36,26 @@ namespace eou::cli {
 
 namespace {
 
-struct ClearanceCliOptions {
+// k, sigma_pa, surface_margin and the diameters: ClearanceRuleOptions (shared with eou run).
+struct ClearanceCliOptions : ClearanceRuleOptions {
     std::string reference;
     std::vector<std::string> offsets;
     std::string model, reference_model, offset_model;
-    std::string reference_diameter, offset_diameter;
     std::string reference_program, offset_program; // a well and its sidetrack
-    double k = 3.5, sigma_pa = 0.5, surface_margin = 0.3, step = 0, sf_cutoff = 0;
+    double step = 0, sf_cutoff = 0;
     std::string scan = "3d", policy, output = "-", format = "csv", shard;
     bool correlated = false, no_prune = false;
     unsigned jobs = 0;
     WellOptions well;
 };
 
-struct Threshold {
-    std::string name;
-    double below = 0;
-};
+using Threshold = ClearanceThreshold;
 
 std::string num(double v, int digits = 10) {
     return io::number_text(v, digits);
 }
 
-// Hole diameters: 0 (a line) to 10 m, so the radii subtracted from the centre distance stay
-// numbers of the same order as the wells' separations.
-constexpr RealRange kHoleDiameter{0, 10, "m"};
 constexpr double kMaxReferencePoints = 1e7;
-
-// "name: value" lines; '#' comments. Sorted by threshold; one must be named "stop".
-std::vector<Threshold> read_policy(const std::string &path) {
-    if (path.empty())
-        return {{"stop", 1.0}, {"caution", 1.5}};
-    std::ifstream in(path);
-    if (!in)
-        throw InputError({path, 0, 0, ""}, "cannot open the policy file");
-    std::vector<Threshold> out;
-    std::string line;
-    int lineno = 0;
-    while (std::getline(in, line)) {
-        ++lineno;
-        const auto hash = line.find('#');
-        if (hash != std::string::npos)
-            line.erase(hash);
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos)
-            continue;
-        const auto colon = line.find(':');
-        if (colon == std::string::npos)
-            throw InputError({path, lineno, static_cast<int>(first) + 1, ""},
-                             "expected 'name: threshold' (status when SF < threshold)");
-        std::string name = line.substr(first, colon - first);
-        while (!name.empty() && (name.back() == ' ' || name.back() == '\t'))
-            name.pop_back();
-        std::string value = line.substr(colon + 1);
-        value.erase(0, value.find_first_not_of(" \t"));
-        while (!value.empty() &&
-               (value.back() == ' ' || value.back() == '\r' || value.back() == '\t'))
-            value.pop_back();
-        double v = 0;
-        const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
-        if (name.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size() ||
-            !std::isfinite(v))
-            throw InputError({path, lineno, static_cast<int>(colon) + 2, name},
-                             "threshold \"" + value + "\" of '" + name +
-                                 "' is not a number; expected e.g. 'caution: 1.5'");
-        for (const auto &t : out)
-            if (t.name == name)
-                throw InputError({path, lineno, static_cast<int>(first) + 1, name},
-                                 "threshold '" + name + "' given twice");
-        out.push_back({name, v});
-    }
-    if (std::none_of(out.begin(), out.end(), [](const Threshold &t) { return t.name == "stop"; }))
-        throw InputError(
-            {path, 0, 0, ""},
-            "no 'stop' threshold; expected a line such as 'stop: 1.0' (exit 1 below it)");
-    std::sort(out.begin(), out.end(),
-              [](const Threshold &a, const Threshold &b) { return a.below < b.below; });
-    return out;
-}
-
-std::string status_of(double sf, const std::vector<Threshold> &policy) {
-    for (const auto &t : policy)
-        if (sf < t.below)
-            return t.name;
-    return "ok";
-}
-
-// "8.5in", "216mm", "0.2159m" -> m. Bare numbers are rejected (the unit is not guessable).
-std::optional<double> parse_diameter(const std::string &text) {
-    std::string s = text;
-    s.erase(std::remove(s.begin(), s.end(), ' '), s.end());
-    double v = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || !std::isfinite(v) || v < 0)
-        return std::nullopt;
-    const std::string unit(r.ptr, static_cast<std::size_t>(s.data() + s.size() - r.ptr));
-    if (unit == "in" || unit == "\"")
-        return v * 0.0254;
-    if (unit == "mm")
-        return v * 1e-3;
-    if (unit == "m")
-        return v;
-    return std::nullopt;
-}
-
-const std::string *meta(const Survey &s, const std::string &key) {
-    for (const auto &[k, v] : s.metadata)
-        if (k == key)
-            return &v;
-    return nullptr;
-}
-
-double meta_number(const Survey &s, const std::string &key, bool required) {
-    const std::string *v = meta(s, key);
-    if (!v) {
-        if (!required)
-            return 0.0;
-        throw InputError({s.source, 0, 0, key},
-                         "no slot: expected metadata '# slot_north_m: N' and '# slot_east_m: E' "
-                         "(the wellhead in the common site frame, m; '# slot_tvd_m:' optional)");
-    }
-    double x = 0;
-    const auto r = std::from_chars(v->data(), v->data() + v->size(), x);
-    if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !std::isfinite(x))
-        throw InputError({s.source, 0, 0, key},
-                         "metadata '" + key + "' = \"" + *v + "\"; expected a number of metres");
-    return x;
-}
-
-// Folders give their *.csv files (sorted); patterns with * ? [ are expanded (sorted).
-std::vector<std::string> expand_offsets(const std::vector<std::string> &args) {
-    namespace fs = std::filesystem;
-    std::vector<std::string> out;
-    for (const auto &a : args) {
-        std::error_code ec;
-        if (fs::is_directory(a, ec)) {
-            std::vector<std::string> files;
-            for (const auto &e : fs::directory_iterator(a))
-                if (e.is_regular_file() && e.path().extension() == ".csv")
-                    files.push_back(e.path().string());
-            std::sort(files.begin(), files.end());
-            if (files.empty())
-                throw InputError({a, 0, 0, ""}, "folder holds no .csv survey; expected offsets");
-            out.insert(out.end(), files.begin(), files.end());
-        } else if (a.find_first_of("*?[") != std::string::npos) {
-            glob_t g{};
-            const int rc = ::glob(a.c_str(), 0, nullptr, &g);
-            std::vector<std::string> files;
-            if (rc == 0)
-                for (std::size_t i = 0; i < g.gl_pathc; ++i)
-                    files.emplace_back(g.gl_pathv[i]);
-            globfree(&g);
-            if (files.empty())
-                throw InputError({a, 0, 0, ""}, "pattern matches no file; expected offsets");
-            std::sort(files.begin(), files.end());
-            out.insert(out.end(), files.begin(), files.end());
-        } else {
-            out.push_back(a);
-        }
-    }
-    return out;
-}
-
-struct LoadedWell {
-    std::unique_ptr<ClearanceWell> well;
-    std::vector<std::string> warnings;
-    std::string diameter_source;
-};
-
-// The one place a survey becomes a ClearanceWell: read, prepare, slot, hole size.
-LoadedWell load_well(const std::string &path, const ToolModel &model, const ClearanceCliOptions &o,
-                     const std::string &cli_diameter, const char *diameter_option,
-                     std::istream &stdin_stream) {
-    LoadedWell lw;
-    io::SurveyReadResult read = io::read_survey_csv_file(path, stdin_stream, o.well.read_options());
-    for (auto &w : read.warnings)
-        lw.warnings.push_back(w);
-    const Survey &s = read.survey;
-    const Vec3 slot{meta_number(s, "slot_north_m", true), meta_number(s, "slot_east_m", true),
-                    meta_number(s, "slot_tvd_m", false)};
-    double diameter = 0;
-    if (!cli_diameter.empty()) {
-        const auto d = parse_diameter(cli_diameter);
-        if (!d)
-            throw InputError({diameter_option, 0, 0, ""},
-                             "\"" + cli_diameter +
-                                 "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
-        diameter = *d;
-        check_range(diameter_option, diameter, kHoleDiameter);
-        lw.diameter_source = diameter_option;
-    } else if (const std::string *v = meta(s, "hole_diameter")) {
-        const auto d = parse_diameter(*v);
-        if (!d)
-            throw InputError({path, 0, 0, "hole_diameter"},
-                             "metadata 'hole_diameter' = \"" + *v +
-                                 "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
-        diameter = *d;
-        if (const std::string p = range_problem(diameter, kHoleDiameter); !p.empty())
-            throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
-        lw.diameter_source = "metadata";
-    } else {
-        throw InputError(
-            {path, 0, 0, "hole_diameter"},
-            std::string("no hole diameter: expected metadata '# hole_diameter: 8.5in' or ") +
-                diameter_option);
-    }
-    PreparedWell pw = prepare_well(model, s, o.well.parameters(), PositionMethod::MinimumCurvature);
-    for (auto &w : pw.warnings)
-        lw.warnings.push_back(std::move(w));
-    lw.well = std::make_unique<ClearanceWell>(path, model, std::move(pw), o.well.time_base(), slot,
-                                              diameter);
-    return lw;
-}
 
 struct OffsetResult {
     ClearancePair pair;
@@ -268,20 +76,13 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
     t.title = "Clearance (ISCWSA separation rule)";
     auto &h = t.comments;
     h.push_back(std::string("eou ") + EOU_VERSION + " clearance");
-    h.push_back(
-        "rule: SF = (D - R_ref - R_off - S_m) / (k * sqrt(sigma_S^2 + sigma_pa^2)); "
-        "MASD = k * sqrt(sigma_S^2 + sigma_pa^2) + R_ref + R_off + S_m; separation = D - MASD "
-        "(ISCWSA Collision Avoidance work group; Sawaryn et al., SPE Drilling & Completion 2019)");
-    h.push_back("parameters: k " + num(o.k) + ", sigma_pa " + num(o.sigma_pa) +
-                " m (1 sigma), S_m " + num(o.surface_margin) + " m, scan " + o.scan +
+    h.push_back(clearance_rule_line());
+    h.push_back("parameters: " + o.parameters_text() + ", scan " + o.scan +
                 (o.step > 0 ? ", step " + num(o.step) + " m" : ", reference stations only") +
                 (o.sf_cutoff > 0 ? ", rows only for offsets with SF < " + num(o.sf_cutoff) : ""));
     h.insert(h.end(), rule.begin(), rule.end());
     h.insert(h.end(), wells.begin(), wells.end());
-    std::string pol = "policy:";
-    for (const auto &p : policy)
-        pol += " " + p.name + " if SF < " + num(p.below) + ";";
-    h.push_back(pol + " ok otherwise; exit 1 if any SF < " + num(stop));
+    h.push_back(clearance_policy_line(policy));
     h.push_back("units: md, tvd, north, east, cc_distance, ref_pcr, offset_pcr, calc_hole, masd, "
                 "separation in m; horiz_bearing in deg (grid, of the offset point from the "
                 "reference point); sf dimensionless; PCR 1 sigma");
@@ -295,7 +96,7 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
             s += "no offset point in any scan plane";
         } else {
             const auto &m = r.pair.rows[r.pair.min_row];
-            const std::string st = status_of(m.sf, policy);
+            const std::string st = clearance_status(m.sf, policy);
             fail = fail || m.sf < stop;
             s += "min SF " + num(m.sf, 6) + " at ref MD " + num(m.ref_md, 8) + " m, offset MD " +
                  num(m.offset_md, 8) + " m: " + st;
@@ -315,7 +116,7 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
             t.rows.push_back({offsets[i], r.ref_md, r.ref_tvd, r.ref_north, r.ref_east, r.offset_md,
                               r.offset_tvd, r.offset_north, r.offset_east, r.bearing / units::kDeg,
                               r.distance, r.ref_pcr, r.offset_pcr, r.calc_hole, r.sf, r.masd,
-                              r.separation, status_of(r.sf, policy)});
+                              r.separation, clearance_status(r.sf, policy)});
         }
     }
     io::AtomicFile file(o.output, ctx.out);
@@ -344,24 +145,11 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         throw InputError({"--reference", 0, 0, ""}, "is required (the reference survey CSV)");
     if (o.offsets.empty() && !programs)
         throw InputError({"--offset", 0, 0, ""}, "is required (offset surveys, folders or globs)");
-    if (!(o.k > 0))
-        throw InputError({"--k", 0, 0, ""}, "must be > 0");
-    if (!(o.sigma_pa > 0))
-        throw InputError({"--sigma-pa", 0, 0, ""}, "must be > 0 (m)");
-    if (!(o.surface_margin >= 0))
-        throw InputError({"--surface-margin", 0, 0, ""}, "must be ≥ 0 (m)");
+    ClearanceOptions co = o.options(); // --k, --sigma-pa, --surface-margin checked
     if (!(o.step >= 0))
         throw InputError({"--step", 0, 0, ""}, "must be ≥ 0 (m)");
-    // Bounds that keep SF = (D - radii - S_m) / (k sigma_S) finite (--k 1e308 gave inf rows).
-    check_range("--k", o.k, {0, 100, "", true});
-    check_range("--sigma-pa", o.sigma_pa, {0, 1000, "m", true});
-    check_range("--surface-margin", o.surface_margin, {0, 1000, "m"});
     check_range("--step", o.step, {0, 1e5, "m"});
     check_range("--sf-cutoff", o.sf_cutoff, {0, 1e6});
-    ClearanceOptions co;
-    co.k = o.k;
-    co.sigma_pa = o.sigma_pa;
-    co.surface_margin = o.surface_margin;
     co.step = o.step;
     co.correlated = o.correlated;
     co.sf_cutoff = o.sf_cutoff;
@@ -369,11 +157,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     co.scan = o.scan == "horizontal"     ? ScanMode::Horizontal
               : o.scan == "normal-plane" ? ScanMode::NormalPlane
                                          : ScanMode::ThreeD;
-    const std::vector<Threshold> policy = read_policy(o.policy);
-    double stop = 0;
-    for (const auto &t : policy)
-        if (t.name == "stop")
-            stop = t.below;
+    const std::vector<Threshold> policy = read_clearance_policy(o.policy);
+    const double stop = stop_threshold(policy);
     if (programs)
         return execute_sidetrack(o, ctx, format, co, policy, stop);
 
@@ -421,8 +206,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         offsets = std::vector<std::string>(offsets.begin() + static_cast<std::ptrdiff_t>(a),
                                            offsets.begin() + static_cast<std::ptrdiff_t>(b));
     }
-    LoadedWell ref =
-        load_well(o.reference, ref_model, o, o.reference_diameter, "--reference-diameter", ctx.in);
+    LoadedWell ref = load_clearance_well(o.reference, ref_model, o.well, o.reference_diameter,
+                                         "--reference-diameter", ctx.in);
     for (const auto &w : ref.warnings)
         ctx.warn(w);
     std::ifstream no_stdin;
@@ -454,8 +239,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     const unsigned threads =
         o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
     parallel_for(offsets.size(), threads, [&](std::size_t i) {
-        LoadedWell off =
-            load_well(offsets[i], *off_model, o, o.offset_diameter, "--offset-diameter", no_stdin);
+        LoadedWell off = load_clearance_well(offsets[i], *off_model, o.well, o.offset_diameter,
+                                             "--offset-diameter", no_stdin);
         OffsetResult &r = results[i];
         r.warnings = std::move(off.warnings);
         r.diameter_source = off.diameter_source;
@@ -491,9 +276,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     std::vector<std::string> rule = {
         o.correlated ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
                        "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
-                     : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
-        "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
-        "were a station inserted there; offset path by minimum curvature"};
+                     : independent_sigma_line(),
+        clearance_covariance_line()};
     std::vector<std::string> wells = {"reference: " + o.reference + ", model " +
                                       ref_model.info.short_name + " (" + ref_model_path +
                                       ", sha256 " + model_hash(ref_model) + "), hole radius " +
@@ -503,34 +287,6 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     wells.push_back("offset model: " + off_model->info.short_name + " (" + off_model_path +
                     ", sha256 " + model_hash(*off_model) + ")");
     return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
-}
-
-// The diameter of a well: the CLI option, else the survey's hole_diameter metadata.
-double hole_diameter(const Survey &s, const std::string &path, const std::string &cli_diameter,
-                     const char *option) {
-    if (!cli_diameter.empty()) {
-        const auto d = parse_diameter(cli_diameter);
-        if (!d)
-            throw InputError({option, 0, 0, ""},
-                             "\"" + cli_diameter +
-                                 "\" is not a diameter; expected e.g. 8.5in, 216mm, 0.2159m");
-        check_range(option, *d, kHoleDiameter);
-        return *d;
-    }
-    const std::string *v = meta(s, "hole_diameter");
-    if (!v)
-        throw InputError({path, 0, 0, "hole_diameter"},
-                         std::string("no hole diameter: expected metadata '# hole_diameter: "
-                                     "8.5in' or ") +
-                             option);
-    const auto d = parse_diameter(*v);
-    if (!d)
-        throw InputError({path, 0, 0, "hole_diameter"},
-                         "metadata 'hole_diameter' = \"" + *v +
-                             "\"; expected a length with unit, e.g. 8.5in, 216mm, 0.2159m");
-    if (const std::string p = range_problem(*d, kHoleDiameter); !p.empty())
-        throw InputError({path, 0, 0, "hole_diameter"}, "metadata 'hole_diameter': " + p);
-    return *d;
 }
 
 // A well (reference program) and its sidetrack (offset program, parent: the reference):
@@ -664,17 +420,8 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
     cmd->add_option("--offset-program", o->offset_program,
                     "Its sidetrack's program (parent: the reference program)");
     cmd->add_option("--offset-model", o->offset_model, "Error model of the offsets");
-    cmd->add_option(
-        "--reference-diameter", o->reference_diameter,
-        "Reference hole diameter with unit (8.5in, 216mm); default: metadata hole_diameter");
-    cmd->add_option(
-        "--offset-diameter", o->offset_diameter,
-        "Offset hole diameter with unit; default: each offset's hole_diameter metadata");
-    cmd->add_option("--k", o->k, "Confidence scaling factor k")->capture_default_str();
-    cmd->add_option("--sigma-pa", o->sigma_pa, "Project-ahead uncertainty, m (1 sigma)")
-        ->capture_default_str();
-    cmd->add_option("--surface-margin", o->surface_margin, "Surface margin S_m, m")
-        ->capture_default_str();
+    o->add_diameters(*cmd);
+    o->add_rule(*cmd);
     cmd->add_option("--scan", o->scan,
                     "Offset point: 3d (closest), horizontal (same TVD) or "
                     "normal-plane (travelling cylinder)")

@@ -206,6 +206,11 @@ int execute(const RunOptions& o, Context& ctx) {
     LiveTolerance live(o.live);
     if (live.active() && o.per_term)
         throw Error("--tolerance judges the station table; it cannot be combined with --per-term");
+    if (!o.live.offsets.empty() && o.per_term)
+        throw Error("--offset adds clearance columns to the station table; it cannot be combined "
+                    "with --per-term");
+    if (!o.live.alert_exec.empty() && !live.active() && o.live.offsets.empty())
+        throw Error("--alert-exec requires --tolerance or --offset (the alerts it is started at)");
     io::SurveyReadOptions ro = o.well.read_options();
     Progress* progress = nullptr; // the bar below, once it exists
     if (o.live.on_error == "skip") {
@@ -264,6 +269,9 @@ int execute(const RunOptions& o, Context& ctx) {
         set_legs_from_column(loaded.tools, *whole);
     }
     const WellTools tools = sidetrack ? side->well.tools : spec.given ? loaded.tools : WellTools(*single);
+    // --offset: the offsets are loaded (and any of them refused) before the first row.
+    LiveClearance clearance(o.live, o.well, survey, survey_path, spec.given ? "" : o.model,
+                            single ? &*single : nullptr, ctx);
     const ToolModel& model = tools.first_model();
     const std::size_t header_warnings = reader ? reader->warnings().size() : 0;
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
@@ -359,6 +367,7 @@ int execute(const RunOptions& o, Context& ctx) {
         header.push_back("sigma: " + sigma_label(o.sigma));
         header.push_back(io::station_units_line(ou.name, true, ou.name));
         for (const auto& line : live.header_lines(num_text(o.sigma))) header.push_back(line);
+        for (const auto& line : clearance.header_lines(ou.name)) header.push_back(line);
     }
     if (!selection.all()) header.push_back("stations: " + selection.description());
     if (o.precision != 10)
@@ -383,6 +392,7 @@ int execute(const RunOptions& o, Context& ctx) {
         header.push_back("flags: validity rules a station breaks (inc-range, xy-gyrocompass, "
                          "gyro-continuous; docs/gyro-model.md §6), empty when valid");
         if (live.active()) columns.push_back("status");
+        for (const auto& c : clearance.columns()) columns.push_back(c);
     }
     std::vector<ValidityCheck> validity;
     for (const ToolLeg& leg : tools.legs) validity.emplace_back(*leg.model);
@@ -402,11 +412,12 @@ int execute(const RunOptions& o, Context& ctx) {
     if (input) input->before_wait = [&rw] { rw.flush_rows(); };
     AlertExec alert_exec(o.live.alert_exec, ctx);
     std::vector<LiveTolerance::Alert> alerts;
+    std::vector<LiveClearance::Alert> clearance_alerts;
     bool exceeded = false;
     const double lu = ou.metres, cu2 = ou.metres * ou.metres;
     // One station's rows; terms: 6 per term then the 6 of TOTAL (per-term format only).
     auto write = [&](const StationRow& r, std::uint8_t vf, const std::string& status,
-                     const std::vector<double>& terms) {
+                     const LiveClearance::Cells& cl, const std::vector<double>& terms) {
         if (o.per_term) {
             const std::size_t nt = run.terms().size();
             for (std::size_t t = 0; t <= nt; ++t) {
@@ -438,6 +449,14 @@ int execute(const RunOptions& o, Context& ctx) {
         if (spec.given) rw.text(std::to_string(r.leg + 1));
         rw.text(ValidityCheck::names(vf));
         if (live.active()) rw.text(status);
+        if (clearance.active()) {
+            for (double sf : cl.sf) rw.number(sf);
+            rw.number(cl.sf[cl.min_offset]);
+            rw.text(clearance.offset_name(cl.min_offset));
+            rw.number(cl.offset_md / lu);
+            rw.number(cl.distance / lu);
+            rw.text(cl.status);
+        }
         rw.end_row();
     };
     // --stations: a row is written once the next one has arrived (the last is known only at
@@ -445,6 +464,7 @@ int execute(const RunOptions& o, Context& ctx) {
     StationRow held;
     std::uint8_t held_flags = 0;
     std::string held_status;
+    LiveClearance::Cells cur_cl, held_cl;
     bool holding = false;
     std::vector<double> cur_terms, held_terms;
     WellRun::Block b;
@@ -472,22 +492,27 @@ int execute(const RunOptions& o, Context& ctx) {
                 for (int comp = 0; comp < 6; ++comp) cur_terms[6 * b.raw.per_term.size() + comp] = tot[comp];
             }
             alerts.clear();
+            clearance_alerts.clear();
             std::string status;
             if (live.active()) {
                 status = live.status(r, survey.source, alerts);
                 exceeded = exceeded || !status.empty();
             }
+            if (clearance.active())
+                clearance.evaluate(r, azimuth_offset, survey.source, cur_cl, clearance_alerts);
             if (selection.all()) {
-                write(r, vf, status, cur_terms);
+                write(r, vf, status, cur_cl, cur_terms);
             } else {
-                if (holding && selection.keep(held)) write(held, held_flags, held_status, held_terms);
+                if (holding && selection.keep(held))
+                    write(held, held_flags, held_status, held_cl, held_terms);
                 held = r;
                 held_flags = vf;
                 held_status = status;
+                std::swap(held_cl, cur_cl);
                 held_terms.swap(cur_terms);
                 holding = true;
             }
-            if (alerts.empty()) continue;
+            if (alerts.empty() && clearance_alerts.empty()) continue;
             if (follow) rw.flush_rows(); // the row before its alert
             for (const auto& a : alerts) {
                 ctx.err << "eou: alert: " << a.message << std::endl;
@@ -496,9 +521,15 @@ int execute(const RunOptions& o, Context& ctx) {
                                 "EOU_ALERT_TOLERANCE=" + a.tolerance,
                                 "EOU_ALERT_LINE=" + std::to_string(r.line)});
             }
+            for (auto& a : clearance_alerts) {
+                ctx.err << "eou: alert: " << a.message << std::endl;
+                a.environment.push_back("EOU_ALERT_MESSAGE=" + a.message);
+                alert_exec.run(a.environment);
+            }
         }
     }
-    if (holding && selection.keep_last(held)) write(held, held_flags, held_status, held_terms);
+    if (holding && selection.keep_last(held))
+        write(held, held_flags, held_status, held_cl, held_terms);
     selection.finish();
     } catch (...) {
         // Followed: the rows computed before the error are written out, not dropped with it.
@@ -519,7 +550,7 @@ int execute(const RunOptions& o, Context& ctx) {
         ctx.err << "eou: no input for " << io::number_text(o.live.idle_timeout, 6)
                 << " s (--idle-timeout): the run ends here\n";
     alert_exec.reap();
-    return exceeded ? kExitCheckFailed : kExitOk;
+    return exceeded || clearance.below_stop() ? kExitCheckFailed : kExitOk;
 }
 
 } // namespace

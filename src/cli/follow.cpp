@@ -2,14 +2,20 @@
 #include "cli/follow.hpp"
 
 #include "eou/error.hpp"
+#include "eou/io/compass_ipm.hpp"
 #include "eou/io/table.hpp"
+#include "eou/model_hash.hpp"
+#include "eou/units.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <istream>
+#include <limits>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -51,9 +57,23 @@ void FollowOptions::add(CLI::App &cmd) {
         ->capture_default_str()
         ->needs(t);
     cmd.add_option("--alert-exec", alert_exec,
-                   "Shell command started (not waited for) at each tolerance alert; the alert is "
-                   "in EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_TOLERANCE, EOU_ALERT_LINE")
-        ->needs(t);
+                   "Shell command started (not waited for) at each tolerance or clearance alert; "
+                   "the alert is in EOU_ALERT_MESSAGE, EOU_ALERT_MD_M, EOU_ALERT_LINE and "
+                   "EOU_ALERT_TOLERANCE or EOU_ALERT_OFFSET, EOU_ALERT_LEVEL, EOU_ALERT_SF");
+    CLI::Option *off = cmd.add_option(
+        "--offset", offsets,
+        "Offset survey CSV, folder of CSVs or glob (repeatable; slot metadata as for eou "
+        "clearance): adds sf_<offset>, min_sf, ... columns and an alert at the first station "
+        "below each clearance policy level");
+    cmd.add_option("--offset-model", offset_model,
+                   "Error model of the offsets (default: --model)")
+        ->needs(off);
+    clearance.add_diameters(cmd);
+    clearance.add_rule(cmd);
+    cmd.add_option("--clearance-policy", clearance_policy,
+                   "SF thresholds file, lines 'name: SF' as eou clearance --policy (default: "
+                   "stop 1.0, caution 1.5)")
+        ->needs(off);
 }
 
 // ---- FollowInput ---------------------------------------------------------------------------
@@ -317,6 +337,164 @@ std::string LiveTolerance::status(const StationRow &r, const std::string &source
                           t.text});
     }
     return cell;
+}
+
+// ---- LiveClearance -------------------------------------------------------------------------
+
+LiveClearance::LiveClearance(const FollowOptions &o, const WellOptions &well, const Survey &ref,
+                             const std::string &survey_path, const std::string &run_model_path,
+                             const ToolModel *run_model, const Context &ctx)
+    : rule_(o.clearance) {
+    const bool rule_given = o.clearance.k != ClearanceRuleOptions{}.k ||
+                            o.clearance.sigma_pa != ClearanceRuleOptions{}.sigma_pa ||
+                            o.clearance.surface_margin != ClearanceRuleOptions{}.surface_margin ||
+                            !o.clearance.reference_diameter.empty() ||
+                            !o.clearance.offset_diameter.empty();
+    if (o.offsets.empty()) {
+        if (rule_given)
+            throw InputError({"--offset", 0, 0, ""},
+                             "--k, --sigma-pa, --surface-margin and the hole diameters apply to "
+                             "the clearance against offsets; expected --offset OFFSET");
+        return;
+    }
+    co_ = o.clearance.options(); // scan 3-D, stations only, independent wells
+    policy_ = read_clearance_policy(o.clearance_policy);
+    ref_source_ = ref.source;
+    slot_ = survey_slot(ref);
+    ref_radius_ = 0.5 * hole_diameter(ref, ref.source, o.clearance.reference_diameter,
+                                      "--reference-diameter", &ref_diameter_source_);
+    model_path_ = o.offset_model.empty() ? run_model_path : o.offset_model;
+    if (model_path_.empty())
+        throw InputError({"--offset-model", 0, 0, ""},
+                         "a survey program has no one model for the offsets; expected "
+                         "--offset-model FILE with --offset");
+    if (!o.offset_model.empty() || !run_model) {
+        own_model_ = std::make_unique<ToolModel>(io::load_model_file(model_path_));
+        for (const auto &w : own_model_->load_warnings)
+            ctx.warn(w);
+        model_ = own_model_.get();
+    } else {
+        model_ = run_model;
+    }
+    const std::vector<std::string> paths = expand_offsets(o.offsets);
+    std::ifstream no_stdin;
+    for (const auto &path : paths) {
+        if (path == "-")
+            throw InputError({"--offset", 0, 0, ""}, "offsets cannot come from stdin");
+        std::error_code ec;
+        if (survey_path != "-" && std::filesystem::equivalent(path, survey_path, ec))
+            throw InputError({path, 0, 0, ""}, "offset is the followed survey itself");
+        Offset off;
+        off.path = path;
+        off.name = std::filesystem::path(path).stem().string();
+        for (const auto &other : offsets_)
+            if (other.name == off.name)
+                throw InputError({path, 0, 0, ""},
+                                 "two offsets named '" + off.name + "' (" + other.path + " and " +
+                                     path + "); expected distinct file names (the columns are "
+                                     "sf_<file name>)");
+        off.loaded = load_clearance_well(path, *model_, well, o.clearance.offset_diameter,
+                                         "--offset-diameter", no_stdin);
+        for (const auto &w : off.loaded.warnings)
+            ctx.warn(w);
+        const ClearanceWell &cw = *off.loaded.well;
+        // The per-term state of the offset now, so the first station does not wait for it.
+        (void)cw.covariance(cw.point_at(cw.md(0)));
+        off.scan = std::make_unique<OffsetScan>(cw, std::vector<std::string>{}, ref_radius_, co_);
+        off.alerted.assign(policy_.size(), 0);
+        offsets_.push_back(std::move(off));
+    }
+}
+
+LiveClearance::~LiveClearance() = default;
+
+std::vector<std::string> LiveClearance::header_lines(const std::string &unit) const {
+    if (!active())
+        return {};
+    auto num = [](double v, int d = 10) { return io::number_text(v, d); };
+    std::vector<std::string> h;
+    h.push_back("clearance " + clearance_rule_line());
+    h.push_back("clearance parameters: " + rule_.parameters_text() +
+                ", scan 3d (closest point of each offset), at each station of the run as it "
+                "arrives");
+    h.push_back("clearance " + independent_sigma_line());
+    h.push_back("clearance " + clearance_covariance_line() +
+                "; reference covariance: the station's (1 sigma)");
+    h.push_back("clearance reference: " + ref_source_ + ", slot N " + num(slot_[0]) + " m, E " +
+                num(slot_[1]) + " m, TVD " + num(slot_[2]) + " m, hole radius " +
+                num(ref_radius_, 6) + " m (" + ref_diameter_source_ + ")");
+    for (const auto &off : offsets_) {
+        const ClearanceWell &w = *off.loaded.well;
+        h.push_back("offset " + off.name + ": " + off.path + ", model " +
+                    model_->info.short_name + " (" + model_path_ + ", sha256 " +
+                    model_hash(*model_) + "), " + std::to_string(w.size()) +
+                    " stations, hole radius " + num(w.hole_radius(), 6) + " m (" +
+                    off.loaded.diameter_source + "); column sf_" + off.name);
+    }
+    h.push_back("clearance " + clearance_policy_line(policy_));
+    h.push_back("clearance columns: sf_<offset> the SF against each offset at its closest point; "
+                "min_sf the least of them, min_sf_offset its offset, min_sf_offset_md (" + unit +
+                ") the MD of its closest point, min_sf_distance (" + unit +
+                ") the centre-to-centre distance; clearance_status the policy level of min_sf");
+    return h;
+}
+
+std::vector<std::string> LiveClearance::columns() const {
+    std::vector<std::string> c;
+    if (!active())
+        return c;
+    for (const auto &off : offsets_)
+        c.push_back("sf_" + off.name);
+    for (const char *n :
+         {"min_sf", "min_sf_offset", "min_sf_offset_md", "min_sf_distance", "clearance_status"})
+        c.emplace_back(n);
+    return c;
+}
+
+void LiveClearance::evaluate(const StationRow &r, double azimuth_offset, const std::string &source,
+                             Cells &cells, std::vector<Alert> &alerts) {
+    cells.sf.resize(offsets_.size());
+    PathPoint p;
+    p.md = r.md;
+    p.inc = r.inc;
+    p.azi = r.azi + azimuth_offset;
+    p.r = {slot_[0] + r.north, slot_[1] + r.east, slot_[2] + r.tvd};
+    p.at_station = true;
+    double min_sf = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < offsets_.size(); ++i) {
+        Offset &off = offsets_[i];
+        // The 3-D scan always finds a point (the path's closest, clamped to its ends).
+        if (!off.scan->evaluate(p, r.cov, nullptr, row_))
+            throw InternalError("clearance: no closest point on offset " + off.path);
+        cells.sf[i] = row_.sf;
+        if (row_.sf < min_sf) {
+            min_sf = row_.sf;
+            cells.min_offset = i;
+            cells.offset_md = row_.offset_md;
+            cells.distance = row_.distance;
+        }
+        // The levels from the highest threshold down, so caution comes before stop.
+        for (std::size_t l = policy_.size(); l-- > 0;) {
+            const ClearanceThreshold &t = policy_[l];
+            if (!(row_.sf < t.below) || off.alerted[l])
+                continue;
+            off.alerted[l] = 1;
+            const std::string md = io::number_text(r.md, 10);
+            const std::string sf = io::number_text(row_.sf, 6);
+            alerts.push_back(
+                {source + ":" + std::to_string(r.line) + ": MD " + md + " m: SF " + sf +
+                     " against offset " + off.name + " (" + off.path + ", closest at MD " +
+                     io::number_text(row_.offset_md, 8) + " m, centre distance " +
+                     io::number_text(row_.distance, 6) + " m) is below " + t.name + " (SF < " +
+                     io::number_text(t.below, 10) + ")",
+                 {"EOU_ALERT_MD_M=" + md, "EOU_ALERT_LINE=" + std::to_string(r.line),
+                  "EOU_ALERT_OFFSET=" + off.path, "EOU_ALERT_LEVEL=" + t.name,
+                  "EOU_ALERT_SF=" + sf}});
+        }
+    }
+    cells.status = clearance_status(min_sf, policy_);
+    if (min_sf < stop_threshold(policy_))
+        below_stop_ = true;
 }
 
 } // namespace eou::cli

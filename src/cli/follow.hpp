@@ -6,7 +6,10 @@
 #pragma once
 
 #include "cli/app.hpp"
+#include "cli/clearance_options.hpp"
+#include "cli/well_options.hpp"
 
+#include "eou/clearance.hpp"
 #include "eou/io/atomic_file.hpp"
 #include "eou/station_row.hpp"
 #include "eou/tolerance.hpp"
@@ -29,6 +32,10 @@ struct FollowOptions {
     std::vector<std::string> tolerances;
     std::string tolerance_policy = "as-built", metric = "semi-major";
     std::string alert_exec;
+    // --offset: live anti-collision (LiveClearance); the rule's options as `eou clearance`.
+    std::vector<std::string> offsets;
+    std::string offset_model, clearance_policy;
+    ClearanceRuleOptions clearance;
     void add(CLI::App &cmd);
 };
 
@@ -128,6 +135,64 @@ private:
     std::vector<Tolerance> tolerances_;
     ToleranceRule rule_;
     std::vector<char> alerted_;
+};
+
+// --offset on a run (docs/clearance.md §9, docs/cli.md "Following a survey"): each station of
+// the run, as it arrives, is a reference point evaluated against every offset exactly as
+// `eou clearance --reference SURVEY --offset OFF` evaluates it (OffsetScan: the closest point
+// of the offset in 3-D, the offset's covariance there as an inserted station, the ISCWSA
+// separation rule with independent wells). Cells per row: sf_<offset> for each offset, then
+// min_sf, min_sf_offset, min_sf_offset_md, min_sf_distance, clearance_status. One alert per
+// offset and policy level (caution, stop, ...) at the first station whose SF is below it.
+class LiveClearance {
+public:
+    // Loads the offsets as `eou clearance` does (load_clearance_well; every failure is an
+    // InputError, before any row). `ref`: the run's survey header (slot and hole_diameter
+    // metadata); `run_model_path`/`run_model`: --model of the run ("" / null with a program).
+    LiveClearance(const FollowOptions &o, const WellOptions &well, const Survey &ref,
+                  const std::string &survey_path, const std::string &run_model_path,
+                  const ToolModel *run_model, const Context &ctx);
+    ~LiveClearance();
+    bool active() const { return !offsets_.empty(); }
+    std::vector<std::string> header_lines(const std::string &unit) const;
+    std::vector<std::string> columns() const;
+
+    struct Cells {
+        std::vector<double> sf; // per offset
+        std::size_t min_offset = 0;
+        double offset_md = 0, distance = 0; // m, of the minimum
+        std::string status;
+    };
+    struct Alert {
+        std::string message;
+        std::vector<std::string> environment; // EOU_ALERT_* of --alert-exec
+    };
+    // The cells of station `r` (true azimuth = r.azi + azimuth_offset); first crossings of the
+    // policy's levels go to `alerts`.
+    void evaluate(const StationRow &r, double azimuth_offset, const std::string &source,
+                  Cells &cells, std::vector<Alert> &alerts);
+    std::string offset_name(std::size_t i) const { return offsets_[i].name; }
+    bool below_stop() const { return below_stop_; }
+
+private:
+    struct Offset {
+        std::string path, name;
+        LoadedWell loaded;
+        std::unique_ptr<OffsetScan> scan;
+        std::vector<char> alerted; // per policy level
+    };
+    std::vector<Offset> offsets_;
+    std::unique_ptr<ToolModel> own_model_;
+    const ToolModel *model_ = nullptr;
+    std::string model_path_;
+    std::vector<ClearanceThreshold> policy_;
+    ClearanceRuleOptions rule_;
+    ClearanceOptions co_;
+    Vec3 slot_{};
+    double ref_radius_ = 0;
+    std::string ref_source_, ref_diameter_source_;
+    bool below_stop_ = false;
+    ClearanceRow row_;
 };
 
 } // namespace eou::cli

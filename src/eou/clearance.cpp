@@ -719,6 +719,70 @@ bool all_beyond_cutoff(const ClearanceWell &ref, const std::vector<PathPoint> &p
 
 } // namespace
 
+OffsetScan::OffsetScan(const ClearanceWell &off, const std::vector<std::string> &ref_codes,
+                       double ref_radius, const ClearanceOptions &o)
+    : off_(&off), o_(o), ref_radius_(ref_radius) {
+    // Shared global terms: the same code in both wells, each one vector per station.
+    const auto oc = off.global_codes();
+    if (o.correlated)
+        for (std::size_t i = 0; i < ref_codes.size(); ++i)
+            for (std::size_t j = 0; j < oc.size(); ++j)
+                if (ref_codes[i] == oc[j])
+                    shared_.emplace_back(i, j);
+}
+
+bool OffsetScan::evaluate(const PathPoint &p, const Cov6 &ref_cov, const std::vector<Vec3> *ref_g,
+                          ClearanceRow &row) {
+    const ClearanceWell &off = *off_;
+    const ClearanceOptions &o = o_;
+    ClearanceWell::Closest c;
+    if (o.scan == ScanMode::ThreeD)
+        c = off.closest(p.r, hint_);
+    else if (o.scan == ScanMode::Horizontal)
+        c = off.closest_in_plane(p.r, {0, 0, 1}, hint_);
+    else
+        c = off.closest_in_plane(p.r, tangent(p.inc, p.azi), hint_);
+    if (!c.found)
+        return false;
+    hint_ = c.pt.segment;
+    row = ClearanceRow{};
+    row.ref_md = p.md;
+    row.ref_north = p.r[0];
+    row.ref_east = p.r[1];
+    row.ref_tvd = p.r[2];
+    row.offset_md = c.pt.md;
+    row.offset_north = c.pt.r[0];
+    row.offset_east = c.pt.r[1];
+    row.offset_tvd = c.pt.r[2];
+    const Vec3 dr = sub(c.pt.r, p.r);
+    row.distance = norm(dr);
+    Vec3 u;
+    if (row.distance > 1e-9) {
+        for (int a = 0; a < 3; ++a)
+            u[a] = dr[a] / row.distance;
+    } else {
+        // Coincident centres: any direction is as good; take the horizontal normal to the
+        // reference path (north for a vertical reference) so the row stays finite.
+        const double h = std::hypot(std::sin(p.azi), std::cos(p.azi));
+        u = p.inc > 1e-9 ? Vec3{-std::sin(p.azi) / h, std::cos(p.azi) / h, 0.0}
+                         : Vec3{1.0, 0.0, 0.0};
+    }
+    const double hb = std::hypot(dr[0], dr[1]);
+    row.bearing = hb > 1e-9 ? wrap_two_pi(std::atan2(dr[1], dr[0])) : 0.0;
+    const Cov6 co = off.covariance(c.pt, shared_.empty() ? nullptr : &og_);
+    const double vr = std::max(0.0, quad(ref_cov, u));
+    const double vo = std::max(0.0, quad(co, u));
+    row.ref_pcr = std::sqrt(vr);
+    row.offset_pcr = std::sqrt(vo);
+    double s2 = vr + vo;
+    for (const auto &[gi, gj] : shared_)
+        s2 -= 2.0 * dot(u, (*ref_g)[gi]) * dot(u, og_[gj]);
+    row.sigma_s = std::sqrt(std::max(0.0, s2));
+    row.calc_hole = ref_radius_ + off.hole_radius();
+    separation_rule(row, o);
+    return true;
+}
+
 ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoint> &points,
                             const std::vector<Cov6> &ref_cov,
                             const std::vector<std::vector<Vec3>> &ref_g, const ClearanceWell &off,
@@ -732,67 +796,15 @@ ClearancePair evaluate_pair(const ClearanceWell &ref, const std::vector<PathPoin
             return pair;
         }
     }
-    // Shared global terms: the same code in both wells, each one vector per station.
-    const auto rc = ref.global_codes(), oc = off.global_codes();
-    std::vector<std::pair<std::size_t, std::size_t>> shared;
-    if (o.correlated)
-        for (std::size_t i = 0; i < rc.size(); ++i)
-            for (std::size_t j = 0; j < oc.size(); ++j)
-                if (rc[i] == oc[j])
-                    shared.emplace_back(i, j);
-    std::vector<Vec3> og;
-    std::size_t hint = 0;
+    OffsetScan scan(off, ref.global_codes(), ref.hole_radius(), o);
     pair.rows.reserve(points.size());
     double min_sf = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const PathPoint &p = points[i];
-        ClearanceWell::Closest c;
-        if (o.scan == ScanMode::ThreeD)
-            c = off.closest(p.r, hint);
-        else if (o.scan == ScanMode::Horizontal)
-            c = off.closest_in_plane(p.r, {0, 0, 1}, hint);
-        else
-            c = off.closest_in_plane(p.r, tangent(p.inc, p.azi), hint);
-        if (!c.found) {
+        ClearanceRow row;
+        if (!scan.evaluate(points[i], ref_cov[i], &ref_g[i], row)) {
             ++pair.no_point;
             continue;
         }
-        hint = c.pt.segment;
-        ClearanceRow row;
-        row.ref_md = p.md;
-        row.ref_north = p.r[0];
-        row.ref_east = p.r[1];
-        row.ref_tvd = p.r[2];
-        row.offset_md = c.pt.md;
-        row.offset_north = c.pt.r[0];
-        row.offset_east = c.pt.r[1];
-        row.offset_tvd = c.pt.r[2];
-        const Vec3 dr = sub(c.pt.r, p.r);
-        row.distance = norm(dr);
-        Vec3 u;
-        if (row.distance > 1e-9) {
-            for (int a = 0; a < 3; ++a)
-                u[a] = dr[a] / row.distance;
-        } else {
-            // Coincident centres: any direction is as good; take the horizontal normal to the
-            // reference path (north for a vertical reference) so the row stays finite.
-            const double h = std::hypot(std::sin(p.azi), std::cos(p.azi));
-            u = p.inc > 1e-9 ? Vec3{-std::sin(p.azi) / h, std::cos(p.azi) / h, 0.0}
-                             : Vec3{1.0, 0.0, 0.0};
-        }
-        const double hb = std::hypot(dr[0], dr[1]);
-        row.bearing = hb > 1e-9 ? wrap_two_pi(std::atan2(dr[1], dr[0])) : 0.0;
-        const Cov6 co = off.covariance(c.pt, shared.empty() ? nullptr : &og);
-        const double vr = std::max(0.0, quad(ref_cov[i], u));
-        const double vo = std::max(0.0, quad(co, u));
-        row.ref_pcr = std::sqrt(vr);
-        row.offset_pcr = std::sqrt(vo);
-        double s2 = vr + vo;
-        for (const auto &[gi, gj] : shared)
-            s2 -= 2.0 * dot(u, ref_g[i][gi]) * dot(u, og[gj]);
-        row.sigma_s = std::sqrt(std::max(0.0, s2));
-        row.calc_hole = ref.hole_radius() + off.hole_radius();
-        separation_rule(row, o);
         if (row.sf < min_sf) {
             min_sf = row.sf;
             pair.min_row = pair.rows.size();

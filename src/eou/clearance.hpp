@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace eou {
@@ -175,6 +176,31 @@ std::vector<PathPoint> reference_points(const ClearanceWell &ref, double step);
 // Lower bound of SF over every pair of points of the two wells (boxes and σ bounds).
 double sf_lower_bound(const ClearanceWell &ref, const ClearanceWell &off,
                       const ClearanceOptions &o);
+
+// One offset evaluated one reference point at a time: the body of evaluate_pair, for a caller
+// whose reference points arrive one by one (`eou run --follow --offset`, docs/clearance.md §9).
+// `ref_codes` are the reference's global codes (used when o.correlated), `ref_radius` is R_ref
+// (m). Each call searches from the segment of the previous closest point, then prunes the rest
+// of the offset by its bounding balls (ClearanceWell::closest). Not thread-safe for one object.
+class OffsetScan {
+public:
+    OffsetScan(const ClearanceWell &off, const std::vector<std::string> &ref_codes,
+               double ref_radius, const ClearanceOptions &o);
+    // The row of reference point `p` with 1σ NEV covariance `ref_cov` (m²) and, when
+    // o.correlated, the reference's G vectors `ref_g` in `ref_codes` order (else may be null).
+    // False when the scan plane of p holds no offset point (row unchanged).
+    bool evaluate(const PathPoint &p, const Cov6 &ref_cov, const std::vector<Vec3> *ref_g,
+                  ClearanceRow &row);
+    const ClearanceWell &offset() const { return *off_; }
+
+private:
+    const ClearanceWell *off_;
+    ClearanceOptions o_;
+    double ref_radius_ = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> shared_; // (reference, offset) G indices
+    std::vector<Vec3> og_;
+    std::size_t hint_ = 0;
+};
 
 // Evaluates one offset against the reference at `points` (from reference_points). `ref_cov`
 // and `ref_g` are the reference covariances and G vectors at those points (precomputed once).

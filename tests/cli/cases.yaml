@@ -55,6 +55,37 @@ cases:
     exit: 2
     stderr_contains: ["--alert-exec requires --tolerance"]
     stdout_empty: true
+  - name: run-offset-without-slot-names-the-offset
+    args: [run, --model, tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml, --survey, tests/data/clearance/surveys/reference-well.csv, --offset, surveys/iscwsa-1.csv]
+    exit: 2
+    stderr_contains: ["eou: error: surveys/iscwsa-1.csv", "no slot: expected metadata '# slot_north_m: N'"]
+    stdout_empty: true
+  - name: run-offset-reference-without-slot-names-the-survey
+    args: [run, --follow, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --offset, tests/data/clearance/surveys/01-well.csv]
+    stdin: "# latitude_deg: 60\n# gravity_mps2: 9.80665\n# btotal_nT: 50000\n# dip_deg: 72\n# declination_deg: -4\nmd,inc,azi\n0,0,0\n300,0,0\n"
+    exit: 2
+    stderr_contains: ["eou: error: <stdin>", "no slot: expected metadata '# slot_north_m: N'"]
+    stdout_empty: true
+  - name: run-offset-missing-file
+    args: [run, --follow, --model, tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml, --survey, tests/data/clearance/surveys/reference-well.csv, --idle-timeout, "0.1", --offset, tests/data/clearance/surveys/no-such-well.csv]
+    exit: 2
+    stderr_contains: ["tests/data/clearance/surveys/no-such-well.csv"]
+    stdout_empty: true
+  - name: run-clearance-options-need-offset
+    args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, surveys/iscwsa-1.csv, --k, "3"]
+    exit: 2
+    stderr_contains: ["--k, --sigma-pa, --surface-margin and the hole diameters apply to the clearance against offsets; expected --offset OFFSET"]
+    stdout_empty: true
+  - name: run-offset-not-with-per-term
+    args: [run, --per-term, --model, tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml, --survey, tests/data/clearance/surveys/reference-well.csv, --offset, tests/data/clearance/surveys/01-well.csv]
+    exit: 2
+    stderr_contains: ["--offset adds clearance columns to the station table; it cannot be combined with --per-term"]
+    stdout_empty: true
+  - name: run-offset-program-needs-offset-model
+    args: [run, --leg, "tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml:end", --survey, tests/data/clearance/surveys/reference-well.csv, --offset, tests/data/clearance/surveys/01-well.csv]
+    exit: 2
+    stderr_contains: ["--offset-model", "expected --offset-model FILE with --offset"]
+    stdout_empty: true
   - name: run-tolerance-status-column
     args: [run, --model, models/iscwsa-mwd-rev5.yaml, --survey, "-", --tolerance, "h=1m", --tolerance-policy, capability]
     stdin: "# latitude_deg: 60\n# gravity_mps2: 9.80665\n# btotal_nT: 50000\n# dip_deg: 72\n# declination_deg: -4\nmd,inc,azi\n0,0,0\n300,0,0\n600,0,0\n"

@@ -2,7 +2,7 @@
 // time, each row awaited before the next line is written (the wait has a generous timeout that
 // only guards against a hang; nothing here measures time); the followed rows byte-identical to a
 // batch run of the finished file; --on-error stop|skip; a growing file with --idle-timeout;
-// --tolerance alerts and --alert-exec.
+// --tolerance alerts and --alert-exec; --offset clearance columns and alerts.
 #include "test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -440,6 +440,229 @@ TEST(FollowCli, SurveyFollowPipedIntoRunFollowGivesEachRowInTurn) {
                                stations.out);
     ASSERT_EQ(batch.exit_code, 0) << batch.err;
     EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+}
+
+
+// ---- --offset: live clearance (docs/clearance.md §9) --------------------------------------
+
+// The ISCWSA clearance set (tests/data/clearance/README.md): the reference and offsets 01-03.
+const char *kClearanceModel = "tests/data/clearance/iscwsa-mwd-rev4-clearance-set.yaml";
+const char *kClearanceRef = "tests/data/clearance/surveys/reference-well.csv";
+const std::vector<std::string> kClearanceOffsets = {"tests/data/clearance/surveys/01-well.csv",
+                                                    "tests/data/clearance/surveys/02-well.csv",
+                                                    "tests/data/clearance/surveys/03-well.csv"};
+
+std::vector<std::string> split_csv(const std::string &line) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream in(line);
+    while (std::getline(in, cell, ','))
+        cells.push_back(cell);
+    if (!line.empty() && line.back() == ',')
+        cells.emplace_back();
+    return cells;
+}
+
+// A CSV table: its column line and data rows, cells split.
+struct Csv {
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+    std::size_t col(const std::string &name) const {
+        const auto it = std::find(columns.begin(), columns.end(), name);
+        if (it == columns.end())
+            throw std::runtime_error("no column " + name);
+        return static_cast<std::size_t>(it - columns.begin());
+    }
+};
+Csv parse_csv(const std::string &text) {
+    Csv c;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#')
+            continue;
+        if (c.columns.empty())
+            c.columns = split_csv(line);
+        else
+            c.rows.push_back(split_csv(line));
+    }
+    return c;
+}
+
+std::vector<std::string> offset_args() {
+    std::vector<std::string> a;
+    for (const auto &o : kClearanceOffsets) {
+        a.push_back("--offset");
+        a.push_back(o);
+    }
+    return a;
+}
+
+// Each followed row's sf_<offset> equals, to the printed digits, the sf of the row of
+// `eou clearance --reference FILE --offset OFF` for the same station and offset, and the
+// minimum's offset MD and distance equal that row's offset_md and cc_distance. Rows are out
+// before the next line is written; the followed rows equal a batch `eou run --offset`.
+TEST(FollowCli, OffsetSfEqualsClearanceRowsToThePrintedDigits) {
+    const Lines s = survey_lines(kClearanceRef);
+    ASSERT_GT(s.data.size(), 90u);
+    std::vector<std::string> args = {"run", "--follow", "--model", kClearanceModel, "--survey",
+                                     "-"};
+    const auto offs = offset_args();
+    args.insert(args.end(), offs.begin(), offs.end());
+    Eou e(args);
+    e.write(s.head);
+    for (std::size_t k = 0; k < s.data.size(); ++k) {
+        e.write(s.data[k]);
+        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            << "row " << k + 1 << " not written after its line; output so far:\n"
+            << e.out;
+    }
+    e.close_stdin();
+    const int code = e.finish();
+    std::vector<std::string> cargs = {"clearance", "--reference", kClearanceRef, "--model",
+                                      kClearanceModel};
+    cargs.insert(cargs.end(), offs.begin(), offs.end());
+    const auto cl = run_cli(cargs);
+    ASSERT_TRUE(cl.exit_code == 0 || cl.exit_code == 1) << cl.err;
+    EXPECT_EQ(code, cl.exit_code) << e.err; // exit 1 exactly when some SF < stop
+    const Csv run = parse_csv(e.out), ref = parse_csv(cl.out);
+    ASSERT_EQ(run.rows.size(), s.data.size());
+    ASSERT_EQ(ref.rows.size(), 3 * s.data.size());
+    const std::size_t r_md = run.col("md"), r_min = run.col("min_sf"),
+                      r_min_off = run.col("min_sf_offset"), r_omd = run.col("min_sf_offset_md"),
+                      r_dist = run.col("min_sf_distance"), r_status = run.col("clearance_status");
+    const std::size_t c_off = ref.col("offset"), c_md = ref.col("ref_md"), c_sf = ref.col("sf"),
+                      c_omd = ref.col("offset_md"), c_dist = ref.col("cc_distance"),
+                      c_status = ref.col("status");
+    std::size_t compared = 0, minima = 0;
+    for (const auto &cr : ref.rows) {
+        const std::string name = cr[c_off].substr(cr[c_off].rfind('/') + 1, 7); // "01-well"
+        const std::size_t r_sf = run.col("sf_" + name);
+        const auto it = std::find_if(run.rows.begin(), run.rows.end(),
+                                     [&](const auto &rr) { return rr[r_md] == cr[c_md]; });
+        ASSERT_NE(it, run.rows.end()) << "no followed row at MD " << cr[c_md];
+        const auto &rr = *it;
+        EXPECT_EQ(rr[r_sf], cr[c_sf]) << name << " at MD " << cr[c_md];
+        ++compared;
+        if (rr[r_min_off] == name) {
+            EXPECT_EQ(rr[r_min], cr[c_sf]) << "MD " << cr[c_md];
+            EXPECT_EQ(rr[r_omd], cr[c_omd]) << "MD " << cr[c_md];
+            EXPECT_EQ(rr[r_dist], cr[c_dist]) << "MD " << cr[c_md];
+            EXPECT_EQ(rr[r_status], cr[c_status]) << "MD " << cr[c_md];
+            ++minima;
+        }
+    }
+    EXPECT_EQ(compared, 3 * s.data.size());
+    EXPECT_EQ(minima, s.data.size());
+    // The offsets and the rule named in the header.
+    for (const char *h : {"# clearance rule: SF = (D - R_ref - R_off - S_m)",
+                          "# clearance parameters: k 3.5, sigma_pa 0.5 m (1 sigma), S_m 0.3 m",
+                          "# clearance sigma combination: independent wells",
+                          "# offset 01-well: tests/data/clearance/surveys/01-well.csv, model ",
+                          "# clearance policy: stop if SF < 1; caution if SF < 1.5;"})
+        EXPECT_NE(e.out.find(h), std::string::npos) << h;
+    std::vector<std::string> bargs = {"run", "--model", kClearanceModel, "--survey", kClearanceRef};
+    bargs.insert(bargs.end(), offs.begin(), offs.end());
+    const auto batch = run_cli(bargs);
+    EXPECT_EQ(batch.exit_code, code) << batch.err;
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+}
+
+// Alerts through a pipe: one per offset and level at the first station below it, on stderr
+// and to --alert-exec, which is not waited for (its command blocks until the test lets it go,
+// after the last row has come back). The clearance set's offset 03 goes below caution and stop,
+// offset 01 below caution (docs/clearance.md §6).
+TEST(FollowCli, OffsetAlertsOncePerLevelWithoutBlocking) {
+    const std::string dir = eou::test::temp_dir();
+    const Lines s = survey_lines(kClearanceRef);
+    std::vector<std::string> args = {
+        "run", "--follow", "--model", kClearanceModel, "--survey", "-", "--alert-exec",
+        "while [ ! -f '" + dir + "/go' ]; do sleep 0.05; done; echo \"$EOU_ALERT_OFFSET "
+        "$EOU_ALERT_LEVEL $EOU_ALERT_LINE $EOU_ALERT_SF\" >> '" + dir + "/alerts'"};
+    const auto offs = offset_args();
+    args.insert(args.end(), offs.begin(), offs.end());
+    Eou e(args);
+    e.write(s.head);
+    for (std::size_t k = 0; k < s.data.size(); ++k) {
+        e.write(s.data[k]);
+        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            << "row " << k + 1 << " not written after its line (blocked by --alert-exec?)";
+    }
+    // Every row came back while the alert commands were still waiting; now let them go (they
+    // hold eou's stderr open, so finish() below waits for them).
+    eou::test::write_file(dir + "/go", "");
+    e.close_stdin();
+    const int code = e.finish();
+    // The expected alerts, from the rows: the first station of each offset below each level.
+    const Csv run = parse_csv(e.out);
+    const std::size_t r_md = run.col("md");
+    std::vector<std::string> want;
+    bool stop = false;
+    for (const auto &path : kClearanceOffsets) {
+        const std::string name = path.substr(path.rfind('/') + 1, 7);
+        const std::size_t c = run.col("sf_" + name);
+        for (const auto &[level, below] :
+             std::vector<std::pair<std::string, double>>{{"caution", 1.5}, {"stop", 1.0}}) {
+            for (std::size_t k = 0; k < run.rows.size(); ++k) {
+                if (!(std::stod(run.rows[k][c]) < below))
+                    continue;
+                // Line of the station: the header lines of the survey, then one per station.
+                const std::size_t head_lines =
+                    static_cast<std::size_t>(std::count(s.head.begin(), s.head.end(), '\n'));
+                want.push_back(path + " " + level + " " + std::to_string(head_lines + k + 1));
+                const std::string msg = "MD " + run.rows[k][r_md] + " m: SF ";
+                const std::string tail =
+                    " against offset " + name + " (" + path + ", closest at MD ";
+                const std::size_t at = e.err.find(msg);
+                EXPECT_NE(at, std::string::npos) << msg << "\n" << e.err;
+                EXPECT_NE(e.err.find(tail), std::string::npos) << e.err;
+                EXPECT_NE(e.err.find(") is below " + level + " (SF < "), std::string::npos);
+                stop = stop || level == "stop";
+                break;
+            }
+        }
+    }
+    ASSERT_FALSE(want.empty()) << "the test needs an offset below caution";
+    EXPECT_EQ(code, stop ? 1 : 0) << e.err;
+    std::string alerts;
+    for (int i = 0; i < kHangGuardMs / 10; ++i) {
+        std::ifstream f(dir + "/alerts");
+        std::stringstream ss;
+        ss << f.rdbuf();
+        alerts = ss.str();
+        if (std::count(alerts.begin(), alerts.end(), '\n') == static_cast<long>(want.size()))
+            break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_EQ(static_cast<std::size_t>(std::count(alerts.begin(), alerts.end(), '\n')),
+              want.size())
+        << alerts;
+    for (const auto &w : want)
+        EXPECT_NE(alerts.find(w + " "), std::string::npos) << w << " in\n" << alerts;
+    const std::size_t alert_lines = [&] {
+        std::size_t n = 0;
+        for (std::size_t at = 0; (at = e.err.find("eou: alert: <stdin>:", at)) != std::string::npos;
+             ++at)
+            ++n;
+        return n;
+    }();
+    EXPECT_EQ(alert_lines, want.size()) << e.err;
+}
+
+// An offset that does not load: exit 2 before any row, the file named.
+TEST(FollowCli, OffsetThatFailsToLoadStopsBeforeAnyRow) {
+    const Lines s = survey_lines(kClearanceRef);
+    const std::string dir = eou::test::temp_dir();
+    eou::test::write_file(dir + "/bad.csv", "# slot_north_m: 0\n# slot_east_m: 5\n"
+                                            "# hole_diameter: 8.5in\nmd,inc,azi\n0,0,0\n10,x,0\n");
+    Eou e({"run", "--follow", "--model", kClearanceModel, "--survey", "-", "--offset",
+           kClearanceOffsets[0], "--offset", dir + "/bad.csv"});
+    e.write(s.head);
+    e.write(s.data[0]);
+    e.close_stdin();
+    EXPECT_EQ(e.finish(), 2);
+    EXPECT_EQ(e.out, "");
+    EXPECT_NE(e.err.find(dir + "/bad.csv:6:"), std::string::npos) << e.err;
 }
 
 } // namespace
