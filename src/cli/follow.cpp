@@ -383,7 +383,8 @@ LiveClearance::LiveClearance(const FollowOptions &o, const WellOptions &well, co
             throw InputError({"--offset", 0, 0, ""}, "offsets cannot come from stdin");
         std::error_code ec;
         if (survey_path != "-" && std::filesystem::equivalent(path, survey_path, ec))
-            throw InputError({path, 0, 0, ""}, "offset is the followed survey itself");
+            throw InputError({path, 0, 0, ""},
+                             "offset is the survey of the run itself (the reference)");
         Offset off;
         off.path = path;
         off.name = std::filesystem::path(path).stem().string();
