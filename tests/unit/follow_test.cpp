@@ -502,13 +502,17 @@ std::vector<std::string> offset_args() {
 // `eou clearance --reference FILE --offset OFF` for the same station and offset, and the
 // minimum's offset MD and distance equal that row's offset_md and cc_distance. Rows are out
 // before the next line is written; the followed rows equal a batch `eou run --offset`.
-TEST(FollowCli, OffsetSfEqualsClearanceRowsToThePrintedDigits) {
+// `run_extra` are given to eou run, `clearance_extra` to eou clearance (the same rule options).
+void expect_follow_equals_clearance(const std::vector<std::string> &run_extra,
+                                    const std::vector<std::string> &clearance_extra,
+                                    std::string &followed) {
     const Lines s = survey_lines(kClearanceRef);
     ASSERT_GT(s.data.size(), 90u);
     std::vector<std::string> args = {"run", "--follow", "--model", kClearanceModel, "--survey",
                                      "-"};
     const auto offs = offset_args();
     args.insert(args.end(), offs.begin(), offs.end());
+    args.insert(args.end(), run_extra.begin(), run_extra.end());
     Eou e(args);
     e.write(s.head);
     for (std::size_t k = 0; k < s.data.size(); ++k) {
@@ -522,6 +526,7 @@ TEST(FollowCli, OffsetSfEqualsClearanceRowsToThePrintedDigits) {
     std::vector<std::string> cargs = {"clearance", "--reference", kClearanceRef, "--model",
                                       kClearanceModel};
     cargs.insert(cargs.end(), offs.begin(), offs.end());
+    cargs.insert(cargs.end(), clearance_extra.begin(), clearance_extra.end());
     const auto cl = run_cli(cargs);
     ASSERT_TRUE(cl.exit_code == 0 || cl.exit_code == 1) << cl.err;
     EXPECT_EQ(code, cl.exit_code) << e.err; // exit 1 exactly when some SF < stop
@@ -554,18 +559,44 @@ TEST(FollowCli, OffsetSfEqualsClearanceRowsToThePrintedDigits) {
     }
     EXPECT_EQ(compared, 3 * s.data.size());
     EXPECT_EQ(minima, s.data.size());
+    std::vector<std::string> bargs = {"run", "--model", kClearanceModel, "--survey", kClearanceRef};
+    bargs.insert(bargs.end(), offs.begin(), offs.end());
+    bargs.insert(bargs.end(), run_extra.begin(), run_extra.end());
+    const auto batch = run_cli(bargs);
+    EXPECT_EQ(batch.exit_code, code) << batch.err;
+    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+    followed = e.out;
+}
+
+TEST(FollowCli, OffsetSfEqualsClearanceRowsToThePrintedDigits) {
+    std::string out;
+    expect_follow_equals_clearance({}, {}, out);
     // The offsets and the rule named in the header.
     for (const char *h : {"# clearance rule: SF = (D - R_ref - R_off - S_m)",
                           "# clearance parameters: k 3.5, sigma_pa 0.5 m (1 sigma), S_m 0.3 m",
                           "# clearance sigma combination: independent wells",
                           "# offset 01-well: tests/data/clearance/surveys/01-well.csv, model ",
                           "# clearance policy: stop if SF < 1; caution if SF < 1.5;"})
-        EXPECT_NE(e.out.find(h), std::string::npos) << h;
-    std::vector<std::string> bargs = {"run", "--model", kClearanceModel, "--survey", kClearanceRef};
-    bargs.insert(bargs.end(), offs.begin(), offs.end());
-    const auto batch = run_cli(bargs);
-    EXPECT_EQ(batch.exit_code, code) << batch.err;
-    EXPECT_EQ(rows_of(e.out), rows_of(batch.out));
+        EXPECT_NE(out.find(h), std::string::npos) << h;
+}
+
+// The rule's options and the policy file are the ones of eou clearance: other k, sigma_pa,
+// S_m, an offset diameter and a three-level policy give the clearance rows' SF and status.
+TEST(FollowCli, OffsetRuleOptionsAndPolicyAreClearances) {
+    const std::string pol = eou::test::temp_dir() + "/policy.txt";
+    eou::test::write_file(pol, "critical: 0.75\nstop: 1.0\ncaution: 2.5\n");
+    const std::vector<std::string> rule = {"--k",      "3",  "--sigma-pa",        "0.8",
+                                           "--surface-margin", "0.5", "--offset-diameter",
+                                           "12.25in"};
+    std::vector<std::string> run_extra = rule, cl_extra = rule;
+    run_extra.insert(run_extra.end(), {"--clearance-policy", pol});
+    cl_extra.insert(cl_extra.end(), {"--policy", pol});
+    std::string out;
+    expect_follow_equals_clearance(run_extra, cl_extra, out);
+    EXPECT_NE(out.find("# clearance parameters: k 3, sigma_pa 0.8 m (1 sigma), S_m 0.5 m"),
+              std::string::npos);
+    EXPECT_NE(out.find("hole radius 0.155575 m (--offset-diameter)"), std::string::npos) << out;
+    EXPECT_NE(out.find(",critical\n"), std::string::npos) << "a station below 0.75";
 }
 
 // Alerts through a pipe: one per offset and level at the first station below it, on stderr
