@@ -4,6 +4,7 @@
 #pragma once
 
 #include "cli/app.hpp"
+#include "cli/clearance_options.hpp"
 #include "cli/well_options.hpp"
 
 #include "eou/clearance.hpp"
@@ -18,13 +19,14 @@ namespace eou::cli {
 
 struct ClearanceOutcome;
 
-struct ClearanceCliOptions {
+// The rule's constants and the hole diameters (k, sigma_pa, surface_margin, reference_diameter,
+// offset_diameter) are ClearanceRuleOptions, shared with `eou run --offset`.
+struct ClearanceCliOptions : ClearanceRuleOptions {
     std::string reference;
     std::vector<std::string> offsets;
     std::string model, reference_model, offset_model;
-    std::string reference_diameter, offset_diameter;
     std::string reference_program, offset_program; // a well and its sidetrack
-    double k = 3.5, sigma_pa = 0.5, surface_margin = 0.3, step = 0, sf_cutoff = 0;
+    double step = 0, sf_cutoff = 0;
     std::string scan = "3d", policy, output = "-", format = "csv", shard;
     bool correlated = false, independent = false, no_prune = false;
     unsigned jobs = 0;
@@ -33,7 +35,6 @@ struct ClearanceCliOptions {
     ClearanceOutcome *capture = nullptr;
 };
 
-using ClearanceThreshold = io::ClearanceThreshold; // status when SF < below
 
 struct ClearanceOffsetResult {
     ClearancePair pair;

@@ -61,85 +61,6 @@ double meta_number(const Survey &s, const std::string &key, bool required) {
     return key == "slot_north_m" ? slot[0] : key == "slot_east_m" ? slot[1] : slot[2];
 }
 
-// Folders give their *.csv surveys and *.program.yaml (.yml) programs (sorted); patterns with
-// * ? [ are expanded (sorted).
-bool is_offset_file(const std::string &name) {
-    auto ends = [&](const std::string &tail) {
-        return name.size() >= tail.size() &&
-               name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
-    };
-    return ends(".csv") || ends(".program.yaml") || ends(".program.yml");
-}
-
-// `from_pattern` (optional): for each file, the folder or pattern it came from ("" if named).
-std::vector<std::string> expand_offsets(const std::vector<std::string> &args,
-                                        std::vector<std::string> *from_pattern = nullptr) {
-    namespace fs = std::filesystem;
-    std::vector<std::string> out;
-    for (const auto &a : args) {
-        std::error_code ec;
-        if (fs::is_directory(a, ec)) {
-            std::vector<std::string> files;
-            for (const auto &e : fs::directory_iterator(a))
-                if (e.is_regular_file() && is_offset_file(e.path().filename().string()))
-                    files.push_back(e.path().string());
-            std::sort(files.begin(), files.end());
-            if (files.empty())
-                throw InputError({a, 0, 0, ""}, "folder holds no .csv survey or .program.yaml "
-                                                "program; expected offsets");
-            out.insert(out.end(), files.begin(), files.end());
-            if (from_pattern)
-                from_pattern->resize(out.size(), a);
-        } else if (a.find_first_of("*?[") != std::string::npos) {
-            glob_t g{};
-            const int rc = ::glob(a.c_str(), 0, nullptr, &g);
-            std::vector<std::string> files;
-            if (rc == 0)
-                for (std::size_t i = 0; i < g.gl_pathc; ++i)
-                    files.emplace_back(g.gl_pathv[i]);
-            globfree(&g);
-            if (files.empty())
-                throw InputError({a, 0, 0, ""}, "pattern matches no file; expected offsets");
-            std::sort(files.begin(), files.end());
-            out.insert(out.end(), files.begin(), files.end());
-            if (from_pattern)
-                from_pattern->resize(out.size(), a);
-        } else {
-            out.push_back(a);
-            if (from_pattern)
-                from_pattern->resize(out.size(), "");
-        }
-    }
-    return out;
-}
-
-struct LoadedWell {
-    std::unique_ptr<ClearanceWell> well;
-    std::vector<std::string> warnings;
-    std::string diameter_source;
-};
-
-// The one place a survey becomes a ClearanceWell: read, then io::clearance_well (prepare, slot,
-// hole size).
-LoadedWell load_well(const std::string &path, const ToolModel &model, const ClearanceCliOptions &o,
-                     const std::string &cli_diameter, const char *diameter_option,
-                     std::istream &stdin_stream, const WellParameters *program_well = nullptr) {
-    LoadedWell lw;
-    io::SurveyReadResult read = io::read_survey_csv_file(path, stdin_stream, o.well.read_options());
-    if (program_well) // the program's well: block, below the survey's metadata
-        read.survey.params.fill_from(*program_well);
-    for (auto &w : read.warnings)
-        lw.warnings.push_back(w);
-    io::ClearanceWellInput in = io::clearance_well(read.survey, path, model, o.well.parameters(),
-                                                   o.well.time_base(), cli_diameter,
-                                                   diameter_option);
-    for (auto &w : in.warnings)
-        lw.warnings.push_back(std::move(w));
-    lw.diameter_source = in.diameter_source;
-    lw.well = std::move(in.well);
-    return lw;
-}
-
 // The table: the rule, `rule` (σ combination, covariance), `wells` (models, files), the policy,
 // one summary per offset and the rows. Exit 1 when a minimum SF is below `stop`.
 int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format format,
@@ -151,20 +72,13 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
     t.title = "Clearance (ISCWSA separation rule)";
     auto &h = t.comments;
     h.push_back(std::string("eou ") + EOU_VERSION + " clearance");
-    h.push_back(
-        "rule: SF = (D - R_ref - R_off - S_m) / (k * sqrt(sigma_S^2 + sigma_pa^2)); "
-        "MASD = k * sqrt(sigma_S^2 + sigma_pa^2) + R_ref + R_off + S_m; separation = D - MASD "
-        "(ISCWSA Collision Avoidance work group; Sawaryn et al., SPE Drilling & Completion 2019)");
-    h.push_back("parameters: k " + num(o.k) + ", sigma_pa " + num(o.sigma_pa) +
-                " m (1 sigma), S_m " + num(o.surface_margin) + " m, scan " + o.scan +
+    h.push_back(clearance_rule_line());
+    h.push_back("parameters: " + o.parameters_text() + ", scan " + o.scan +
                 (o.step > 0 ? ", step " + num(o.step) + " m" : ", reference stations only") +
                 (o.sf_cutoff > 0 ? ", rows only for offsets with SF < " + num(o.sf_cutoff) : ""));
     h.insert(h.end(), rule.begin(), rule.end());
     h.insert(h.end(), wells.begin(), wells.end());
-    std::string pol = "policy:";
-    for (const auto &p : policy)
-        pol += " " + p.name + " if SF < " + num(p.below) + ";";
-    h.push_back(pol + " ok otherwise; exit 1 if any SF < " + num(stop));
+    h.push_back(clearance_policy_line(policy));
     h.push_back("units: md, tvd, north, east, cc_distance, ref_pcr, offset_pcr, calc_hole, masd, "
                 "separation in m; horiz_bearing in deg (grid, of the offset point from the "
                 "reference point); sf dimensionless; PCR 1 sigma");
@@ -243,24 +157,11 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         throw InputError({"--reference", 0, 0, ""}, "is required (the reference survey CSV)");
     if (o.offsets.empty() && !programs)
         throw InputError({"--offset", 0, 0, ""}, "is required (offset surveys, folders or globs)");
-    if (!(o.k > 0))
-        throw InputError({"--k", 0, 0, ""}, "must be > 0");
-    if (!(o.sigma_pa > 0))
-        throw InputError({"--sigma-pa", 0, 0, ""}, "must be > 0 (m)");
-    if (!(o.surface_margin >= 0))
-        throw InputError({"--surface-margin", 0, 0, ""}, "must be ≥ 0 (m)");
+    ClearanceOptions co = o.options(); // --k, --sigma-pa, --surface-margin, range-checked
     if (!(o.step >= 0))
         throw InputError({"--step", 0, 0, ""}, "must be ≥ 0 (m)");
-    // Bounds that keep SF = (D - radii - S_m) / (k sigma_S) finite (--k 1e308 gave inf rows).
-    check_range("--k", o.k, {0, 100, "", true});
-    check_range("--sigma-pa", o.sigma_pa, {0, 1000, "m", true});
-    check_range("--surface-margin", o.surface_margin, {0, 1000, "m"});
     check_range("--step", o.step, {0, 1e5, "m"});
     check_range("--sf-cutoff", o.sf_cutoff, {0, 1e6});
-    ClearanceOptions co;
-    co.k = o.k;
-    co.sigma_pa = o.sigma_pa;
-    co.surface_margin = o.surface_margin;
     co.step = o.step;
     co.correlated = o.correlated;
     co.sf_cutoff = o.sf_cutoff;
@@ -454,9 +355,9 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         offsets = std::vector<std::string>(offsets.begin() + static_cast<std::ptrdiff_t>(a),
                                            offsets.begin() + static_cast<std::ptrdiff_t>(b));
     }
-    LoadedWell ref =
-        load_well(reference, ref_model, o, o.reference_diameter, "--reference-diameter", ctx.in,
-                  ref_is_program ? &ref_spec.file.well : nullptr);
+    LoadedWell ref = load_clearance_well(reference, ref_model, o.well, o.reference_diameter,
+                                         "--reference-diameter", ctx.in,
+                                         ref_is_program ? &ref_spec.file.well : nullptr);
     for (const auto &w : ref.warnings)
         ctx.warn(w);
     std::ifstream no_stdin;
@@ -482,7 +383,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
         if (is_side[i])
             return;
         LoadedWell off =
-            load_well(offsets[i], *off_model, o, o.offset_diameter, "--offset-diameter", no_stdin);
+            load_clearance_well(offsets[i], *off_model, o.well, o.offset_diameter,
+                                "--offset-diameter", no_stdin);
         OffsetResult &r = results[i];
         r.warnings = std::move(off.warnings);
         r.diameter_source = off.diameter_source;
@@ -503,9 +405,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     std::vector<std::string> rule = {
         o.correlated ? "sigma combination: correlated, sigma_S^2 = u' C_rel u, C_rel = C_ref + "
                        "C_off - (X + X'), X = sum over shared global (G) terms of v_ref v_off'"
-                     : "sigma combination: independent wells, sigma_S^2 = PCR_ref^2 + PCR_off^2",
-        "covariance: 1 sigma NEV; offset covariance at the closest point as if it "
-        "were a station inserted there; offset path by minimum curvature"};
+                     : independent_sigma_line(),
+        clearance_covariance_line()};
     if (o.capture)
         for (std::size_t k = 0; k < ref.well->size(); ++k)
             o.capture->reference_path.push_back(ref.well->position(k));
@@ -738,17 +639,8 @@ void add_clearance_command(CLI::App &app, Context &ctx) {
     cmd->add_option("--offset-program", o->offset_program,
                     "Its sidetrack's program (parent: the reference program)");
     cmd->add_option("--offset-model", o->offset_model, "Error model of the offsets");
-    cmd->add_option(
-        "--reference-diameter", o->reference_diameter,
-        "Reference hole diameter with unit (8.5in, 216mm); default: metadata hole_diameter");
-    cmd->add_option(
-        "--offset-diameter", o->offset_diameter,
-        "Offset hole diameter with unit; default: each offset's hole_diameter metadata");
-    cmd->add_option("--k", o->k, "Confidence scaling factor k")->capture_default_str();
-    cmd->add_option("--sigma-pa", o->sigma_pa, "Project-ahead uncertainty, m (1 sigma)")
-        ->capture_default_str();
-    cmd->add_option("--surface-margin", o->surface_margin, "Surface margin S_m, m")
-        ->capture_default_str();
+    o->add_diameters(*cmd);
+    o->add_rule(*cmd);
     cmd->add_option("--scan", o->scan,
                     "Offset point: 3d (closest), horizontal (same TVD) or "
                     "normal-plane (travelling cylinder)")
