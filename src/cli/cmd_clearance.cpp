@@ -525,10 +525,16 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
                        ": deepest common point, both wells' covariance zero at the kick-off "
                        "and propagated from there (each well below it as if tied on at the "
                        "kick-off with zero covariance); sigma_S^2 = PCR_ref^2 + PCR_off^2");
-        rule.push_back("covariance" + who +
-                       ": 1 sigma NEV from the kick-off; the kick-off and the reference "
-                       "stations below it against the nearest offset station at or below the "
-                       "kick-off (stations only)");
+        rule.push_back(
+            "covariance" + who + ": 1 sigma NEV from the kick-off; " +
+            (pr.interpolated
+                 ? std::string("the kick-off and the reference stations below it against the "
+                               "closest point of the offset below the kick-off, its covariance "
+                               "there as if it were a station inserted there; offset path by "
+                               "minimum curvature")
+                 : std::string("the kick-off and the reference stations below it against the "
+                               "nearest offset station at or below the kick-off (stations only: "
+                               "a well with several tool runs below the kick-off)")));
         break;
     case PairSigma::Independent:
         rule.push_back("sigma combination" + who +

@@ -908,7 +908,46 @@ SidetrackPairRows sidetrack_pair_rows(const WellTools &parent_tools, const Surve
     if (mode == PairSigma::DeepestCommonPoint) {
         KickOffPair kp = deepest_common_point(parent_tools, parent, side, settings);
         out.warnings = std::move(kp.warnings);
-        out.rows = station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, radius_a, radius_b, {}, o);
+        // Each well below the KOP is an independent well tied on at the KOP with zero
+        // covariance, so with one tool each the rule runs as for any offset: the closest point
+        // interpolated along the offset and its covariance there (evaluate_pair, §3-§4).
+        const Survey &b = side.survey;
+        const std::size_t kb = side.kop_index;
+        const double t = b.time_s.empty() ? 0.0 : b.time_s[kb];
+        const StationRow &kop = kp.rows_b.front(); // the KOP, positions of the full wells
+        const WellFromKop a0 = well_from_kop(parent_tools, parent, kp.kop_md, b.inc[kb],
+                                             b.azi[kb], t, kop);
+        const WellFromKop b0 = well_from_kop(side.tools, b, kp.kop_md, b.inc[kb], b.azi[kb], t,
+                                             kop);
+        if (a0.tools.legs.size() == 1 && b0.tools.legs.size() == 1) {
+            auto well = [&](const WellFromKop &w, const WellTools &tools, double radius) {
+                Survey s = w.survey;
+                s.params.fill_from(tools.well);
+                const ToolModel &m = *w.tools.legs.front().model;
+                PreparedWell pw = prepare_well(m, s, settings.cli, settings.method);
+                // Station 0 (the KOP) at the KOP of the full wells: the positions are relative
+                // to it in north/east, and the survey's own TVD rule gave it a TVD already.
+                const Vec3 at_kop{slot[0] + kop.north - pw.positions.north.front(),
+                                  slot[1] + kop.east - pw.positions.east.front(),
+                                  slot[2] + kop.tvd - pw.positions.tvd.front()};
+                return ClearanceWell(s.source, m, std::move(pw), settings.propagation.time,
+                                     at_kop, 2 * radius);
+            };
+            const ClearanceWell wa = well(a0, parent_tools, radius_a);
+            const ClearanceWell wb = well(b0, side.tools, radius_b);
+            ClearanceOptions oi = o;
+            oi.correlated = false; // σ_S² = PCR_A² + PCR_B² of the runs from the KOP
+            const std::vector<PathPoint> points = reference_points(wa, oi.step);
+            std::vector<Cov6> ref_cov(points.size());
+            const std::vector<std::vector<Vec3>> ref_g(points.size());
+            for (std::size_t i = 0; i < points.size(); ++i) ref_cov[i] = wa.covariance(points[i]);
+            ClearancePair pair = evaluate_pair(wa, points, ref_cov, ref_g, wb, oi);
+            out.rows = std::move(pair.rows);
+            out.interpolated = true;
+        } else {
+            out.rows =
+                station_pair_rows(kp.rows_a, 0, kp.rows_b, 0, slot, radius_a, radius_b, {}, o);
+        }
         out.path_a = std::move(kp.rows_a);
         out.path_b = std::move(kp.rows_b);
     } else {

@@ -249,6 +249,9 @@ enum class PairSigma { DeepestCommonPoint, Independent, Shared };
 struct SidetrackPairRows {
     std::vector<ClearanceRow> rows;
     std::size_t min_row = 0;
+    // Deepest common point with one tool per well below the KOP: the offset point interpolated
+    // between stations (as for any offset); otherwise rows at stations only.
+    bool interpolated = false;
     std::vector<StationRow> path_a, path_b;
     std::vector<std::string> warnings;
 };

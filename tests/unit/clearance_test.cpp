@@ -837,6 +837,7 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
                 q += u[a] * c[a][b] * u[b];
         return std::sqrt(std::max(0.0, q));
     };
+    // The reference points are stations: their PCR is the run's from the KOP.
     std::size_t checked = 0;
     for (std::size_t i = 1; i < t.rows.size(); ++i) {
         double u[3] = {cell(t, i, "offset_north") - cell(t, i, "ref_north"),
@@ -848,13 +849,34 @@ TEST(ClearanceSidetrack, HeldBackCaseThroughTheCli) {
         for (double &x : u)
             x /= d;
         const double ra = pcr(ha, find_md(ha, cell(t, i, "ref_md")), u);
-        const double rb = pcr(hb, find_md(hb, cell(t, i, "offset_md")), u);
-        const double ref_pcr = cell(t, i, "ref_pcr"), off_pcr = cell(t, i, "offset_pcr");
-        EXPECT_NEAR(ref_pcr, ra, 1e-6 + 1e-6 * ra) << cell(t, i, "ref_md");
-        EXPECT_NEAR(off_pcr, rb, 1e-6 + 1e-6 * rb) << cell(t, i, "ref_md");
+        EXPECT_NEAR(cell(t, i, "ref_pcr"), ra, 1e-6 + 1e-6 * ra) << cell(t, i, "ref_md");
         ++checked;
     }
     EXPECT_GT(checked, 30u);
+    // The definition itself: below the KOP each well is a well tied on at the KOP with zero
+    // covariance, so `eou clearance` of the two surveys from the KOP as ordinary wells (slot at
+    // the KOP; the closest offset point interpolated between stations and its covariance there,
+    // as for every offset) gives the same rows, digit for digit.
+    auto slotted = [&](const std::string &name, const std::string &hole) {
+        const std::string path = eou::test::scratch_dir() + "slotted-" + name;
+        eou::test::write_file(path, "# slot_north_m: 0\n# slot_east_m: 0\n# hole_diameter: " +
+                                        hole + "\n" +
+                                        eou::test::read_file(eou::test::scratch_dir() + name));
+        return path;
+    };
+    const auto plain = run_cli({"clearance", "--reference", slotted("ref-from-kop.csv", "36in"),
+                                "--offset", slotted("st-from-kop.csv", "24in"), "--model", model});
+    ASSERT_EQ(plain.exit_code, 1) << plain.err;
+    const CsvTable tp = parse_csv_text(plain.out);
+    ASSERT_EQ(tp.rows.size(), t.rows.size());
+    for (std::size_t i = 0; i < t.rows.size(); ++i)
+        for (std::size_t c = 1; c < t.rows[i].size(); ++c)
+            EXPECT_EQ(t.rows[i][c], tp.rows[i][c]) << "row " << i << " column " << t.columns[c];
+    // Between stations: most offset points are interpolated, not stations.
+    std::size_t between = 0;
+    for (std::size_t i = 1; i < t.rows.size(); ++i)
+        between += std::abs(cell(t, i, "offset_md") - std::round(cell(t, i, "offset_md") / 30) * 30) > 1e-6;
+    EXPECT_GT(between, 30u);
 
     // The other combinations, named in the header; both count the 900 m above the KOP.
     auto args = std::vector<std::string>{"clearance", "--reference", dir + "reference.program.yaml",
