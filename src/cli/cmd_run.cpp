@@ -22,13 +22,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -49,6 +54,7 @@ struct RunOptions {
     std::vector<std::string> legs;    // --leg MODEL:TO_MD
     std::string columns, stations = "all"; // --columns, --stations (docs/cli.md "eou run")
     int precision = 10;                    // significant digits
+    unsigned jobs = 0;                     // --jobs: 1 computes and writes on one thread
     WellOptions well;
     FollowOptions live; // --follow, --idle-timeout, --on-error, --tolerance, --alert-exec
 };
@@ -148,6 +154,87 @@ private:
     io::SurveyCsvReader& r_;
     const FollowInput& in_;
     std::exception_ptr pending_;
+};
+
+// The batch run on two threads: the calling thread computes block k+1 (WellRun::next) while
+// a worker writes the rows of block k through the one writer, blocks in order. Two blocks are
+// in flight at most, so memory stays constant. A failure of the worker stops the run: the
+// calling thread sees no free block, and rethrows it after finish().
+class BlockPipeline {
+public:
+    explicit BlockPipeline(std::function<void(const WellRun::Block&)> write)
+        : write_(std::move(write)) {}
+    BlockPipeline(const BlockPipeline&) = delete;
+    BlockPipeline& operator=(const BlockPipeline&) = delete;
+    ~BlockPipeline() { finish(); }
+    // std::system_error when the system refuses the thread (the caller then runs on one).
+    void start() { worker_ = std::thread([this] { work(); }); }
+    // The block to compute next once the worker has released it; null after a worker failure.
+    WellRun::Block* free_block() {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [this] { return error_ || submitted_ - written_ < kSlots; });
+        return error_ ? nullptr : &blocks_[submitted_ % kSlots];
+    }
+    void submit() {
+        {
+            std::lock_guard<std::mutex> lock(mu_);
+            ++submitted_;
+        }
+        cv_.notify_all();
+    }
+    // Blocks written so far (the calling thread's bookkeeping of deferred warnings).
+    std::size_t written() {
+        std::lock_guard<std::mutex> lock(mu_);
+        return written_;
+    }
+    std::size_t submitted() const { return submitted_; } // the calling thread's own count
+    // Waits until every submitted block is written (or the worker failed) and joins it.
+    void finish() {
+        if (!worker_.joinable()) return;
+        {
+            std::lock_guard<std::mutex> lock(mu_);
+            stop_ = true;
+        }
+        cv_.notify_all();
+        worker_.join();
+    }
+    std::exception_ptr error() const { return error_; } // after finish()
+
+private:
+    static constexpr std::size_t kSlots = 2;
+    void work() noexcept {
+        for (;;) {
+            std::size_t k;
+            {
+                std::unique_lock<std::mutex> lock(mu_);
+                cv_.wait(lock, [this] { return stop_ || written_ < submitted_; });
+                if (written_ == submitted_) return; // stopped, nothing left
+                k = written_;
+            }
+            try {
+                write_(blocks_[k % kSlots]);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mu_);
+                error_ = std::current_exception();
+                cv_.notify_all();
+                return;
+            }
+            {
+                std::lock_guard<std::mutex> lock(mu_);
+                ++written_;
+            }
+            cv_.notify_all();
+        }
+    }
+
+    std::function<void(const WellRun::Block&)> write_;
+    WellRun::Block blocks_[kSlots];
+    std::mutex mu_;
+    std::condition_variable cv_;
+    std::size_t submitted_ = 0, written_ = 0;
+    bool stop_ = false;
+    std::exception_ptr error_;
+    std::thread worker_;
 };
 
 std::string deg_text(double rad) { return io::number_text(rad / units::kDeg, 10); }
@@ -289,9 +376,20 @@ int execute(const RunOptions& o, Context& ctx) {
     rs.ellipsoid = !o.per_term; // the long format has no axis columns
     rs.propagation.time = o.well.time_base();
     rs.follow = follow;
-    WellRun run(tools, *stations, rs, [&ctx, &bar](const std::string& w) {
+    // Computing and writing overlap on two threads (BlockPipeline) in a batch run whose rows
+    // need nothing but the writer; follow mode, --tolerance, --offset and --per-term stay on one.
+    const unsigned cores = std::thread::hardware_concurrency();
+    const bool parallel = (o.jobs == 0 ? cores != 1 : o.jobs > 1) && !follow && !live.active() &&
+                          !clearance.active() && !o.per_term;
+    std::unique_ptr<BlockPipeline> pipeline; // while it runs, warnings wait for the rows before them
+    std::vector<std::pair<std::size_t, std::string>> deferred; // (blocks written first, warning)
+    auto warn = [&ctx, &bar](const std::string& w) {
         bar.finish(); // a warning starts its own line
         ctx.warn(w);
+    };
+    WellRun run(tools, *stations, rs, [&](const std::string& w) {
+        if (pipeline) deferred.emplace_back(pipeline->submitted(), w);
+        else warn(w);
     });
     const WellParameters& params = run.params();
     const double azimuth_offset = run.azimuth_offset();
@@ -466,9 +564,9 @@ int execute(const RunOptions& o, Context& ctx) {
     LiveClearance::Cells cur_cl, held_cl;
     bool holding = false;
     std::vector<double> cur_terms, held_terms;
-    WellRun::Block b;
-    try {
-    while (run.next(b)) {
+    // One block's rows: checked, judged and written in order (on the pipeline's worker when
+    // there is one).
+    auto write_block = [&](const WellRun::Block& b) {
         for (const StationRow& r : b.rows) {
             const ValidityCheck& vc = validity[r.leg];
             const std::uint8_t vf = r.validity; // vc's rules, evaluated by WellRun
@@ -525,6 +623,43 @@ int execute(const RunOptions& o, Context& ctx) {
                 alert_exec.run(a.environment);
             }
         }
+    };
+    // Warnings given while a block was computed, once the rows before that block are written
+    // (those after a failing block are never given, as on one thread).
+    auto give_deferred = [&](std::size_t written) {
+        std::size_t i = 0;
+        for (; i < deferred.size() && deferred[i].first <= written; ++i) warn(deferred[i].second);
+        deferred.erase(deferred.begin(), deferred.begin() + static_cast<long>(i));
+    };
+    WellRun::Block b;
+    try {
+    if (parallel) {
+        pipeline = std::make_unique<BlockPipeline>(write_block);
+        try {
+            pipeline->start();
+        } catch (const std::system_error&) {
+            pipeline.reset(); // no second thread: one does both
+        }
+    }
+    if (pipeline) {
+        std::exception_ptr failure;
+        try {
+            for (WellRun::Block* pb; (pb = pipeline->free_block()) != nullptr;) {
+                give_deferred(pipeline->written());
+                if (!run.next(*pb)) break;
+                pipeline->submit();
+            }
+        } catch (...) {
+            failure = std::current_exception();
+        }
+        pipeline->finish();
+        give_deferred(pipeline->written());
+        // The first error in input order: a row's (earlier block) before the computing one's.
+        if (pipeline->error()) std::rethrow_exception(pipeline->error());
+        if (failure) std::rethrow_exception(failure);
+        pipeline.reset();
+    } else {
+        while (run.next(b)) write_block(b);
     }
     if (holding && selection.keep_last(held))
         write(held, held_flags, held_status, held_cl, held_terms);
@@ -585,6 +720,11 @@ void add_run_command(CLI::App& app, Context& ctx) {
     cmd->add_option("--filtered-azimuth", o->filtered_azimuth,
                     "Replace the gyro drift/random-walk terms by a random azimuth term of this 1-sigma "
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");
+    cmd->add_option("--jobs,-j", o->jobs,
+                    "Threads (default 0: two when there are two cores): one computes the next "
+                    "block of stations while another writes the rows of the last; 1 does both")
+        ->check(unsigned_in(0, kMaxJobs))
+        ->capture_default_str();
     o->well.add(*cmd);
     o->live.add(*cmd);
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });

@@ -385,3 +385,98 @@ TEST(StreamingCli, MillionRawReadingsSurveyPipedIntoRunUnderA64MegabyteLimit) {
 }
 
 } // namespace
+
+namespace {
+
+// eou run computes the next block on one thread while another writes the last block's rows
+// (--jobs, docs/cli.md "eou run"): 200,001 stations are four blocks, and every output, warning
+// and error must be the same as on one thread, byte for byte.
+struct RunOutput {
+    int exit_code;
+    std::string out, err, file;
+};
+
+RunOutput run_jobs(std::vector<std::string> args, const std::string& jobs, const std::string& out) {
+    args.insert(args.end(), {"--jobs", jobs});
+    if (!out.empty()) {
+        std::filesystem::remove(out);
+        args.insert(args.end(), {"-o", out});
+    }
+    const auto r = eou::test::run_cli(args);
+    const bool has_file = !out.empty() && std::ifstream(out).good();
+    return {r.exit_code, r.out, r.err, has_file ? eou::test::read_file(out) : std::string("<none>")};
+}
+
+void expect_same_on_two_threads(const std::vector<std::string>& args, const std::string& out) {
+    const RunOutput one = run_jobs(args, "1", out), two = run_jobs(args, "2", out);
+    std::string what;
+    for (const auto& a : args) what += a + " ";
+    EXPECT_EQ(one.exit_code, two.exit_code) << what << one.err << two.err;
+    EXPECT_EQ(one.err, two.err) << what;
+    EXPECT_TRUE(one.out == two.out) << what << "stdout differs";
+    EXPECT_TRUE(one.file == two.file) << what << "output file differs";
+}
+
+TEST(StreamingCli, TwoThreadsWriteTheSameBytesAsOne) {
+    const std::string dir = eou::test::temp_dir();
+    const int n = 200'001;
+    std::string text = "md,inc,azi\n";
+    text.reserve(static_cast<std::size_t>(n) * 24);
+    // A build-up and turn, so that the numbers vary in every column.
+    for (int k = 0; k < n; ++k)
+        text += std::to_string(10 * k) + "," + std::to_string(k == 0 ? 0.0 : 5 + 80.0 * k / n) +
+                "," + std::to_string(30 + 0.001 * k) + "\n";
+    const std::string survey = dir + "/s.csv", out = dir + "/out.csv";
+    eou::test::write_file(survey, text);
+    const std::vector<std::string> base = {"run", "-m", "models/iscwsa-mwd-rev5.yaml",
+                                           "-s", survey, "--latitude", "50", "--btotal",
+                                           "50000", "--dip", "70", "--declination", "0"};
+    auto with = [&](std::vector<std::string> extra) {
+        std::vector<std::string> a = base;
+        a.insert(a.end(), extra.begin(), extra.end());
+        return a;
+    };
+    const RunOutput one = run_jobs(base, "1", out);
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    ASSERT_EQ(eou::test::read_csv(out).rows.size(), static_cast<std::size_t>(n));
+    expect_same_on_two_threads(base, out);
+    expect_same_on_two_threads(base, "");                                 // stdout
+    expect_same_on_two_threads(with({"--format", "json", "--stations", "every:7"}), out);
+    expect_same_on_two_threads(with({"--format", "md", "--columns", "md,n,e,sigma"}), out);
+    expect_same_on_two_threads(with({"--stations", "md:1000,1999990,2000000"}), out);
+
+    // Stations outside the model's validity (inc_max 89 deg) in the third block: flagged with
+    // a warning at the end, or with --strict an error naming the line and no file.
+    std::string steep = "md,inc,azi\n";
+    steep.reserve(text.size());
+    for (int k = 0; k < n; ++k)
+        steep += std::to_string(10 * k) + "," + (k == 0 ? "0" : k >= 150'000 ? "95" : "60") +
+                 ",30\n";
+    const std::string steep_survey = dir + "/steep.csv";
+    eou::test::write_file(steep_survey, steep);
+    std::vector<std::string> gyro = base;
+    gyro[2] = "models/owsg-gyro-mwd.yaml";
+    gyro[4] = steep_survey;
+    gyro.insert(gyro.end(), {"--gravity", "9.81"});
+    const RunOutput flagged = run_jobs(gyro, "2", out);
+    EXPECT_EQ(flagged.exit_code, 0) << flagged.err;
+    EXPECT_NE(flagged.err.find("warning"), std::string::npos) << flagged.err;
+    expect_same_on_two_threads(gyro, out);
+    gyro.push_back("--strict");
+    const RunOutput strict = run_jobs(gyro, "2", out);
+    EXPECT_EQ(strict.exit_code, 2) << strict.err;
+    EXPECT_NE(strict.err.find(steep_survey + ":150002"), std::string::npos) << strict.err;
+    EXPECT_EQ(strict.file, "<none>");
+    expect_same_on_two_threads(gyro, out);
+
+    // A bad line in the last block: exit 2, the line named, no file, on both paths.
+    eou::test::write_file(survey, text + "2000010,2,abc\n");
+    const RunOutput bad = run_jobs(base, "2", out);
+    EXPECT_EQ(bad.exit_code, 2) << bad.err;
+    EXPECT_NE(bad.err.find(survey + ":200003:11: column 'azi'"), std::string::npos) << bad.err;
+    EXPECT_EQ(bad.file, "<none>");
+    expect_same_on_two_threads(base, out);
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
