@@ -50,6 +50,17 @@ TEST(AppendNumber, MatchesToCharsOnRandomValues) {
     }
 }
 
+// Every precision of --precision, odd and even (the mantissa is written two digits at a time).
+TEST(AppendNumber, MatchesToCharsAtEveryPrecision) {
+    std::mt19937_64 g(2468);
+    std::uniform_real_distribution<double> mant(1.0, 10.0), ex(-20, 20);
+    for (int i = 0; i < 20000; ++i) {
+        const double v = (i % 2 ? -1 : 1) * mant(g) * std::pow(10.0, std::floor(ex(g)));
+        for (int digits = 1; digits <= 17; ++digits)
+            ASSERT_EQ(ours(v, digits), reference(v, digits)) << v << " at " << digits;
+    }
+}
+
 // Values at and next to a tie in the 10th significant digit (k + 0.5) 10^e, over the whole
 // exponent range, and the extremes: the fast path must hand every uncertain case to to_chars.
 TEST(AppendNumber, NearTiesSubnormalsAndExtremesMatchToChars) {
