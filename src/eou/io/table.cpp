@@ -5,9 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 namespace eou::io {
@@ -46,11 +44,6 @@ std::string lower_text(std::string_view s) {
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                              1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// "00" "01" ... "99": two digits per division when a mantissa is written out.
-constexpr char kDigitPairs[] = "00010203040506070809101112131415161718192021222324252627282930313233"
-                               "34353637383940414243444546474849505152535455565758596061626364656667"
-                               "6869707172737475767778798081828384858687888990919293949596979899";
-
 double scale_pow10(double a, int p) {
     while (p > 22) {
         a *= 1e22;
@@ -85,12 +78,8 @@ void append_number(std::string& out, double value, int digits) {
         return;
     }
     const double a = std::fabs(value);
-    // a = f 2^b2, f in [0.5, 1): log10(a) within one of (b2-1) log10(2). From the exponent
-    // bits for normal numbers (what frexp gives, without the call), frexp for subnormals.
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &a, sizeof bits);
-    int b2 = static_cast<int>((bits >> 52) & 0x7ff) - 1022;
-    if (b2 == -1022) std::frexp(a, &b2);
+    int b2 = 0;
+    std::frexp(a, &b2); // a = f 2^b2, f in [0.5, 1): log10(a) within one of (b2-1) log10(2)
     int e = ((b2 - 1) * 78913) >> 18; // floor((b2 - 1) log10 2) for |b2| < 2000
     const auto lo = static_cast<unsigned long long>(kPow10[digits - 1]);
     const auto hi = static_cast<unsigned long long>(kPow10[digits]);
@@ -119,15 +108,10 @@ void append_number(std::string& out, double value, int digits) {
     }
     if (m >= hi) m = lo; // 9.99...95 rounded up at the new exponent: exactly 10^(digits-1)
     char d[24];
-    int i = digits;
-    for (; i >= 2; i -= 2) {
-        const unsigned long long q = m / 100;
-        const auto r = static_cast<std::size_t>(m - q * 100);
-        d[i - 2] = kDigitPairs[2 * r];
-        d[i - 1] = kDigitPairs[2 * r + 1];
-        m = q;
+    for (int i = digits - 1; i >= 0; --i) {
+        d[i] = static_cast<char>('0' + m % 10);
+        m /= 10;
     }
-    if (i == 1) d[0] = static_cast<char>('0' + m);
     int nd = digits;
     while (nd > 1 && d[nd - 1] == '0') --nd; // %g strips trailing zeros
     char buf[48];
