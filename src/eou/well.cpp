@@ -166,7 +166,7 @@ std::vector<std::string> WellPreparer::finish_warnings() const {
     if (longer_ > 0)
         w.push_back(format_location({source_, first_long_line_, 0, ""}) + ": " +
                     std::to_string(longer_) + " course(s) longer than 30.48 m (100 ft), " +
-                    "the longest " + std::to_string(longest_) + " m; the error model " +
+                    "the longest " + num(longest_) + " m; the error model " +
                     "assumes short courses (survey intervals of 30 m / 100 ft or less)");
     return w;
 }
