@@ -304,15 +304,23 @@ int execute(const SurveyOptions& o, Context& ctx) {
         "stations: " + std::to_string(total) + " read, " + std::to_string(failed) + " failed QC" +
         (o.reject ? " and not written (--reject), " + std::to_string(written) + " written"
                   : failed > 0 ? " (flagged in the qc column)" : "");
+    auto warn_failed = [&] {
+        if (failed > 0)
+            ctx.warn(std::to_string(failed) + " of " + std::to_string(total) +
+                     " stations failed QC" +
+                     (o.reject ? " and were removed (--reject)" : " (flagged in the qc column)"));
+    };
+    // Nothing to write is an error (exit 2), so the output file is not committed either.
+    if (o.reject && written == 0) {
+        warn_failed();
+        throw Error("every station failed QC; nothing left to write");
+    }
     rw.finish({counts});
     file.commit();
     if (input && input->timed_out())
         ctx.err << "eou: no input for " << num(o.idle_timeout, 6)
                 << " s (--idle-timeout): the run ends here\n";
-    if (failed > 0)
-        ctx.warn(std::to_string(failed) + " of " + std::to_string(total) + " stations failed QC" +
-                 (o.reject ? " and were removed (--reject)" : " (flagged in the qc column)"));
-    if (o.reject && written == 0) throw Error("every station failed QC; nothing left to write");
+    warn_failed();
     return failed > 0 ? kExitCheckFailed : kExitOk;
 }
 

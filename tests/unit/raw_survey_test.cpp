@@ -348,6 +348,14 @@ TEST(RawSurveyCli, QcHandCases) {
               "# stations: 3 read, 2 failed QC and not written (--reject), 1 written");
     EXPECT_NE(rj.out.find("\n# rejected: stations that fail QC are not written"), std::string::npos)
         << rj.out;
+    // Every station rejected: nothing to write is an error, and -o FILE is not created.
+    const std::string out = dir + "/none.csv";
+    const auto all = test::run_cli({"survey", dir + "/tool.csv", "--btotal", "50000", "--dip", "60",
+                                    "--qc", "b=1nT", "--reject", "-o", out});
+    EXPECT_EQ(all.exit_code, 2) << all.err;
+    EXPECT_NE(all.err.find("every station failed QC"), std::string::npos) << all.err;
+    EXPECT_NE(all.err.find("3 of 3 stations failed QC"), std::string::npos) << all.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // --qc-from-model: the exact log passes (zero deviation), a 2000 nT axial offset fails B
