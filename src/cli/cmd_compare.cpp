@@ -22,6 +22,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -187,8 +188,10 @@ int execute(const CompareCli& o, Context& ctx) {
         }
     bool any_fail = false;
     const double lu = ou.metres;
+    std::set<std::string> warned; // a survey's warning (e.g. a long course) once, not per model
     for (const auto& r : rows) {
-        for (const auto& w : r.warnings) ctx.warn(w);
+        for (const auto& w : r.warnings)
+            if (warned.insert(w).second) ctx.warn(w);
         std::vector<io::Cell> c = {r.model, r.survey, r.td / lu, r.n / lu, r.e / lu, r.tvd / lu, r.horiz / lu};
         if (!std::isfinite(r.worst)) throw NumericError(r.model + " / " + r.survey + ": utilisation is infinite (a depth-proportional limit of 0 at the tie-on with a non-zero error)");
         c.push_back(r.worst);

@@ -87,4 +87,19 @@ TEST(Compare, CliExitCodes) {
     EXPECT_NE(bad.err.find("expected AXIS=LIMIT"), std::string::npos) << bad.err;
 }
 
+// A survey's own warning (a course longer than 100 ft) is given once, not once per model.
+TEST(Compare, SurveyWarningOncePerSurvey) {
+    const std::string sv = eou::test::scratch_dir() + "long-course.csv";
+    eou::test::write_file(sv, "md,inc,azi\n0,0,0\n300,10,20\n");
+    const auto cmp = eou::test::run_cli(
+        {"compare", "--model", source_path("models/iscwsa-mwd-rev5.yaml"), "--model",
+         source_path("models/iscwsa-mwd-rev4.yaml"), "--survey", sv, "--btotal", "50000", "--dip",
+         "72", "--declination", "0", "--tolerance", "h=50m"});
+    ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+    const std::string w = "longer than 30.48 m";
+    const std::size_t first = cmp.err.find(w);
+    ASSERT_NE(first, std::string::npos) << cmp.err;
+    EXPECT_EQ(cmp.err.find(w, first + 1), std::string::npos) << cmp.err;
+}
+
 } // namespace
