@@ -10,6 +10,7 @@
 #include "eou/io/table.hpp"
 #include "eou/io/text.hpp"
 #include "eou/magnetic_reference.hpp"
+#include "eou/parameter_check.hpp"
 #include "eou/raw_survey.hpp"
 #include "eou/units.hpp"
 
@@ -163,6 +164,9 @@ int execute(const SurveyOptions& o, Context& ctx) {
         else if (key == "survey_date") meta.survey_year = parse_iso_date(v, "metadata 'survey_date' of " + log.source);
         else if (key == "magnetic_model") meta.magnetic_model = v;
     }
+    // The one range check of the resolved values, naming the option or the log's metadata line.
+    check_parameter_ranges({{&p, "", ParameterLayer::Option, ""},
+                            {&meta, log.source, ParameterLayer::Metadata, "the log"}});
     p.fill_from(meta);
     resolve_magnetic_reference(p);
     std::string gravity_source = "given";

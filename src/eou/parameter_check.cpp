@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace eou {
 
@@ -60,33 +61,44 @@ bool inside(const Param& p, double v) {
 
 } // namespace
 
+void check_parameter_ranges(const std::vector<ParameterLayer>& layers) {
+    for (const Param& p : kParams) {
+        for (const ParameterLayer& l : layers) {
+            const std::optional<double>& v = l.values->*p.member;
+            if (!v) continue; // the next layer may give it
+            SourceLocation where{l.file, 0, 0, p.key};
+            std::string from;
+            switch (l.kind) {
+            case ParameterLayer::Option:
+                where = {"", 0, 0, p.option};
+                from = std::string("(from ") + p.option + ")";
+                break;
+            case ParameterLayer::Metadata:
+                from = std::string("(from '# ") + p.key + ":' in " + l.what + ")";
+                break;
+            case ParameterLayer::Program:
+                where.field = std::string("well.") + p.key;
+                from = std::string("(from well.") + p.key + " in the survey program)";
+                break;
+            case ParameterLayer::Model: from = "(from the model's parameters)"; break;
+            }
+            const double shown = *v / p.unit;
+            if (!inside(p, shown))
+                throw InputError(where, std::string(p.key) + " = " + text(shown) + " " + from +
+                                            "; must be " + range_text(p));
+            break; // the resolved value is this layer's
+        }
+    }
+}
+
 void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model,
                       const WellParameters* program, const std::string& program_source) {
-    for (const Param& p : kParams) {
-        const std::optional<double>* v = &(cli.*p.member);
-        SourceLocation where{"", 0, 0, p.option};
-        std::string from = std::string("(from ") + p.option + ")";
-        if (!*v) {
-            v = &(survey.params.*p.member);
-            where = {survey.source, 0, 0, p.key};
-            from = std::string("(from '# ") + p.key + ":' in the survey)";
-        }
-        if (!*v && program) {
-            v = &(program->*p.member);
-            where = {program_source, 0, 0, std::string("well.") + p.key};
-            from = std::string("(from well.") + p.key + " in the survey program)";
-        }
-        if (!*v) {
-            v = &(model.parameters.well.*p.member);
-            where = {model.file, 0, 0, p.key};
-            from = std::string("(from the model's parameters)");
-        }
-        if (!*v) continue;
-        const double shown = **v / p.unit;
-        if (!inside(p, shown))
-            throw InputError(where, std::string(p.key) + " = " + text(shown) + " " + from +
-                                        "; must be " + range_text(p));
-    }
+    std::vector<ParameterLayer> layers = {{&cli, "", ParameterLayer::Option, ""},
+                                          {&survey.params, survey.source, ParameterLayer::Metadata,
+                                           "the survey"}};
+    if (program) layers.push_back({program, program_source, ParameterLayer::Program, ""});
+    layers.push_back({&model.parameters.well, model.file, ParameterLayer::Model, ""});
+    check_parameter_ranges(layers);
 
     const ModelParameters& mp = model.parameters;
     if (!(mp.inc_min >= 0 && mp.inc_min <= mp.inc_max && mp.inc_max <= units::kPi + 1e-12))

@@ -9,6 +9,7 @@
 #include "eou/survey.hpp"
 
 #include <string>
+#include <vector>
 
 namespace eou {
 
@@ -22,5 +23,17 @@ namespace eou {
 void check_parameters(const WellParameters& cli, const Survey& survey, const ToolModel& model,
                       const WellParameters* program = nullptr,
                       const std::string& program_source = "");
+
+// The range rules alone (latitude, gravity, Btotal, dip, declination, convergence, vertical
+// limit), for a computation that resolves its well parameters from other layers (eou survey:
+// its options, then the raw log's metadata). Layers in precedence order; the first that gives
+// a parameter gives its resolved value, which is the one judged.
+struct ParameterLayer {
+    const WellParameters* values;
+    std::string file; // where the layer was read (messages)
+    enum Kind { Option, Metadata, Program, Model } kind;
+    std::string what; // Metadata: "the survey", "the log"
+};
+void check_parameter_ranges(const std::vector<ParameterLayer>& layers);
 
 } // namespace eou

@@ -244,6 +244,20 @@ cases:
     exit: 2
     stderr_contains: ["btotal_nT = 50 (from '# btotal_nT:' in the survey); must be in [10000, 100000] nT"]
     stdout_empty: true
+  # eou survey resolves its reference from its options and the raw log's metadata: the same
+  # range rules apply (a "1 g" gravity or a field in uT was used as the QC reference before).
+  - name: survey-raw-gravity-out-of-range
+    args: [survey, "-", --gravity, "1", --dip, "60", --declination, "0"]
+    stdin: "md,gx_mps2,gy_mps2,gz_mps2,bx_nT,by_nT,bz_nT\n0,0,0,9.8,20000,0,45000\n"
+    exit: 2
+    stderr_contains: ["gravity_mps2 = 1 (from --gravity); must be in [9.7, 9.9] m/s2"]
+    stdout_empty: true
+  - name: survey-raw-btotal-metadata-out-of-range
+    args: [survey, "-", --dip, "60", --declination, "0"]
+    stdin: "# btotal_nT: 50\nmd,gx_mps2,gy_mps2,gz_mps2,bx_nT,by_nT,bz_nT\n0,0,0,9.8,20000,0,45000\n"
+    exit: 2
+    stderr_contains: ["<stdin>: btotal_nT = 50 (from '# btotal_nT:' in the log); must be in [10000, 100000] nT"]
+    stdout_empty: true
   - name: parameter-dip-from-model
     args: [run, --model, tests/cli/models/dip-90-parameter.yaml, --survey, "-"]
     stdin: "md,inc,azi\n0,0,0\n30,1,0\n"
