@@ -1250,6 +1250,23 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
         policy = eou::io::read_clearance_policy(
             py::module_::import("os").attr("fspath")(policy_in).cast<std::string>());
     }
+    // The result's .parameters: the rule's constants, the scan and the policy, as run.
+    auto parameters = [&](const std::string& reference_name, double ref_radius) {
+        py::dict p;
+        p["k"] = k;
+        p["sigma_pa"] = sigma_pa;
+        p["surface_margin"] = surface_margin;
+        p["scan"] = scan;
+        p["step"] = step;
+        p["correlated"] = correlated;
+        p["sf_cutoff"] = sf_cutoff;
+        p["reference"] = reference_name;
+        p["reference_hole_radius"] = ref_radius;
+        py::dict pol;
+        for (const auto& t : policy) pol[py::str(t.name)] = t.below;
+        p["policy"] = pol;
+        return p;
+    };
     if (py::isinstance<Program>(reference) || py::isinstance<Program>(offsets_in)) {
         if (!py::isinstance<Program>(reference) || !py::isinstance<Program>(offsets_in))
             throw eou::InputError({"reference", 0, 0, "reference"},
@@ -1278,23 +1295,11 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
             rp, op, co, mode, reference_diameter.value_or(""), offset_diameter.value_or(""),
             ref_radius)};
         fill_table(out, {op.file}, results, policy);
-        py::dict p;
-        p["k"] = k;
-        p["sigma_pa"] = sigma_pa;
-        p["surface_margin"] = surface_margin;
-        p["scan"] = scan;
-        p["step"] = step;
-        p["correlated"] = correlated;
-        p["sigma_combination"] = mode == eou::PairSigma::Shared        ? "shared sources removed"
-                                 : mode == eou::PairSigma::Independent ? "independent wells"
-                                                                       : "deepest common point";
-        p["sf_cutoff"] = sf_cutoff;
-        p["reference"] = rp.file;
-        p["reference_hole_radius"] = ref_radius;
-        py::dict pol;
-        for (const auto& t : policy) pol[py::str(t.name)] = t.below;
-        p["policy"] = pol;
-        out.parameters = p;
+        out.parameters = parameters(rp.file, ref_radius);
+        out.parameters["sigma_combination"] =
+            mode == eou::PairSigma::Shared        ? "shared sources removed"
+            : mode == eou::PairSigma::Independent ? "independent wells"
+                                                  : "deepest common point";
         return out;
     }
     auto ref_model = model_arg(reference_model);
@@ -1347,20 +1352,7 @@ ClearanceResult clearance(const py::object& reference, const py::object& offsets
     std::vector<std::string> names;
     for (const auto& o : offs) names.push_back(o.name);
     fill_table(out, names, results, policy);
-    py::dict p;
-    p["k"] = k;
-    p["sigma_pa"] = sigma_pa;
-    p["surface_margin"] = surface_margin;
-    p["scan"] = scan;
-    p["step"] = step;
-    p["correlated"] = correlated;
-    p["sf_cutoff"] = sf_cutoff;
-    p["reference"] = ref.name;
-    p["reference_hole_radius"] = ref_radius;
-    py::dict pol;
-    for (const auto& t : policy) pol[py::str(t.name)] = t.below;
-    p["policy"] = pol;
-    out.parameters = p;
+    out.parameters = parameters(ref.name, ref_radius);
     return out;
 }
 
