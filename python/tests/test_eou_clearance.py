@@ -395,6 +395,10 @@ def test_sidetrack_clearance_equals_cli(mode):
                     ok=(0, 1))
     check_clearance(got, text)
     assert got.offsets == [st]
+    combination = got.parameters["sigma_combination"]
+    assert combination == {"deepest": "deepest common point", "independent": "independent wells",
+                           "correlated": "shared sources removed"}[mode]
+    assert f"sigma combination: {combination}" in text  # the CLI's header names the same one
 
 
 def test_sidetrack_clearance_errors():
