@@ -129,26 +129,28 @@ TEST(Report, HtmlWellFormedSelfContainedWithAxes) {
     EXPECT_NE(html.find("id=\"clip6\""), std::string::npos);
 }
 
+// The report equals its golden file with the date, the version and the source root masked
+// (EOU_UPDATE_GOLDEN=1 rewrites the file; check the diff).
+void expect_golden(const std::string &report, const std::string &golden) {
+    std::string s = std::regex_replace(report, std::regex("<td>date</td><td>[^<]*</td>"),
+                                       "<td>date</td><td>DATE</td>");
+    s = std::regex_replace(s, std::regex("eou [0-9]+\\.[0-9]+\\.[0-9]+[^ <]*"), "eou VERSION");
+    const std::string src = source_path("");
+    for (std::size_t p; (p = s.find(src)) != std::string::npos;)
+        s.replace(p, src.size(), "SRC/");
+    const std::string golden_path = source_path(golden);
+    if (std::getenv("EOU_UPDATE_GOLDEN"))
+        eou::test::write_file(golden_path, s);
+    EXPECT_EQ(s, read_file(golden_path))
+        << "regenerate with EOU_UPDATE_GOLDEN=1 after checking the diff";
+}
+
 TEST(Report, GoldenModuloDate) {
     const std::string out = eou::test::temp_dir() + "/golden.html";
     const auto r = run_cli(example_args(out));
     ASSERT_LE(r.exit_code, 1) << r.err;
     std::string html = read_file(out);
-    auto mask = [](std::string s) {
-        s = std::regex_replace(s, std::regex("<td>date</td><td>[^<]*</td>"),
-                               "<td>date</td><td>DATE</td>");
-        s = std::regex_replace(s, std::regex("eou [0-9]+\\.[0-9]+\\.[0-9]+[^ <]*"), "eou VERSION");
-        const std::string src = source_path("");
-        for (std::size_t p; (p = s.find(src)) != std::string::npos;)
-            s.replace(p, src.size(), "SRC/");
-        return s;
-    };
-    html = mask(html);
-    const std::string golden_path = source_path("tests/data/report/golden.html");
-    if (std::getenv("EOU_UPDATE_GOLDEN"))
-        eou::test::write_file(golden_path, html);
-    const std::string golden = read_file(golden_path);
-    EXPECT_EQ(html, golden) << "regenerate with EOU_UPDATE_GOLDEN=1 after checking the diff";
+    expect_golden(html, "tests/data/report/golden.html");
 }
 
 // The anti-collision section (eou report --offset): the standard-set reference against offsets
@@ -207,21 +209,7 @@ TEST(Report, AntiCollisionSectionGoldenAndVerdict) {
         EXPECT_NE(html.find("<td>" + (*it)[3].str() + "</td></tr>"), std::string::npos);
     }
     EXPECT_EQ(n, 2u);
-    auto mask = [](std::string s) {
-        s = std::regex_replace(s, std::regex("<td>date</td><td>[^<]*</td>"),
-                               "<td>date</td><td>DATE</td>");
-        s = std::regex_replace(s, std::regex("eou [0-9]+\\.[0-9]+\\.[0-9]+[^ <]*"), "eou VERSION");
-        const std::string src = source_path("");
-        for (std::size_t p; (p = s.find(src)) != std::string::npos;)
-            s.replace(p, src.size(), "SRC/");
-        return s;
-    };
-    html = mask(html);
-    const std::string golden_path = source_path("tests/data/report/anti-collision.html");
-    if (std::getenv("EOU_UPDATE_GOLDEN"))
-        eou::test::write_file(golden_path, html);
-    EXPECT_EQ(html, read_file(golden_path))
-        << "regenerate with EOU_UPDATE_GOLDEN=1 after checking the diff";
+    expect_golden(html, "tests/data/report/anti-collision.html");
 
     // Verdicts agree: 01 alone is caution (exit 0); stop at 0.4 passes 03 too.
     EXPECT_EQ(report({o1}, "").exit_code, 0);
