@@ -173,19 +173,27 @@ Lines survey_lines(const std::string &path) {
     return l;
 }
 
+// Writes the header, then each data line, and waits (generous timeout) for that line's row to
+// be out before writing the next: the rows of a followed run are written as their lines arrive.
+::testing::AssertionResult feed_line_by_line(Eou &e, const Lines &s, const char *hint = "") {
+    e.write(s.head);
+    for (std::size_t k = 0; k < s.data.size(); ++k) {
+        e.write(s.data[k]);
+        if (!e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
+            return ::testing::AssertionFailure() << "row " << k + 1
+                                                 << " not written after its line" << hint
+                                                 << "; output so far:\n" << e.out;
+    }
+    return ::testing::AssertionSuccess();
+}
+
 TEST(FollowCli, EachRowIsOutBeforeTheNextLineIsWrittenAndRowsEqualBatch) {
     for (const char *model : {"models/iscwsa-mwd-rev5.yaml", "models/owsg-gyro-ns-ct.yaml"}) {
         SCOPED_TRACE(model);
         const Lines s = survey_lines("surveys/iscwsa-1.csv");
         ASSERT_GT(s.data.size(), 50u);
         Eou e({"run", "--follow", "--model", model, "--survey", "-", "--tolerance", "h=1:300"});
-        e.write(s.head);
-        for (std::size_t k = 0; k < s.data.size(); ++k) {
-            e.write(s.data[k]);
-            ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
-                << "row " << k + 1 << " not written after its line; output so far:\n"
-                << e.out;
-        }
+        ASSERT_TRUE(feed_line_by_line(e, s));
         e.close_stdin();
         EXPECT_EQ(e.finish(), 1) << e.err; // the tolerance is exceeded: exit 1 as in batch
         const auto batch = run_cli({"run", "--model", model, "--survey", "surveys/iscwsa-1.csv",
@@ -211,13 +219,7 @@ TEST(FollowCli, SurveyProgramRowsAreOutPerLineAndEqualBatch) {
     std::vector<std::string> args = {"run", "--follow", "--survey", "-"};
     args.insert(args.end(), legs.begin(), legs.end());
     Eou e(args);
-    e.write(s.head);
-    for (std::size_t k = 0; k < s.data.size(); ++k) {
-        e.write(s.data[k]);
-        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
-            << "row " << k + 1 << " not written after its line; output so far:\n"
-            << e.out;
-    }
+    ASSERT_TRUE(feed_line_by_line(e, s));
     e.close_stdin();
     ASSERT_EQ(e.finish(), 0) << e.err;
     std::vector<std::string> bargs = {"run", "--survey", "surveys/iscwsa-1.csv"};
@@ -552,13 +554,7 @@ void expect_follow_equals_clearance(const std::vector<std::string> &run_extra,
     args.insert(args.end(), offs.begin(), offs.end());
     args.insert(args.end(), run_extra.begin(), run_extra.end());
     Eou e(args);
-    e.write(s.head);
-    for (std::size_t k = 0; k < s.data.size(); ++k) {
-        e.write(s.data[k]);
-        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
-            << "row " << k + 1 << " not written after its line; output so far:\n"
-            << e.out;
-    }
+    ASSERT_TRUE(feed_line_by_line(e, s));
     e.close_stdin();
     const int code = e.finish();
     std::vector<std::string> cargs = {"clearance", "--reference", kClearanceRef, "--model",
@@ -651,12 +647,7 @@ TEST(FollowCli, OffsetAlertsOncePerLevelWithoutBlocking) {
     const auto offs = offset_args();
     args.insert(args.end(), offs.begin(), offs.end());
     Eou e(args);
-    e.write(s.head);
-    for (std::size_t k = 0; k < s.data.size(); ++k) {
-        e.write(s.data[k]);
-        ASSERT_TRUE(e.wait_out([&](const std::string &o) { return complete_rows(o) == k + 1; }))
-            << "row " << k + 1 << " not written after its line (blocked by --alert-exec?)";
-    }
+    ASSERT_TRUE(feed_line_by_line(e, s, " (blocked by --alert-exec?)"));
     // Every row came back while the alert commands were still waiting; now let them go (they
     // hold eou's stderr open, so finish() below waits for them).
     eou::test::write_file(dir + "/go", "");
