@@ -46,20 +46,6 @@ std::string num(double v, int digits = 10) {
 }
 
 // Slot, hole diameter and policy: io/clearance_inputs.hpp (shared with the Python module).
-std::vector<Threshold> read_policy(const std::string &path) {
-    return io::read_clearance_policy(path);
-}
-
-std::string status_of(double sf, const std::vector<Threshold> &policy) {
-    return io::clearance_status(sf, policy);
-}
-
-double meta_number(const Survey &s, const std::string &key, bool required) {
-    if (!required && !io::survey_metadata(s, key))
-        return 0.0;
-    const Vec3 slot = io::survey_slot(s);
-    return key == "slot_north_m" ? slot[0] : key == "slot_east_m" ? slot[1] : slot[2];
-}
 
 // The table: the rule, `rule` (σ combination, covariance), `wells` (models, files), the policy,
 // one summary per offset and the rows. Exit 1 when a minimum SF is below `stop`.
@@ -92,7 +78,7 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
             s += "no offset point in any scan plane";
         } else {
             const auto &m = r.pair.rows[r.pair.min_row];
-            const std::string st = status_of(m.sf, policy);
+            const std::string st = io::clearance_status(m.sf, policy);
             fail = fail || m.sf < stop;
             s += "min SF " + num(m.sf, 6) + " at ref MD " + num(m.ref_md, 8) + " m, offset MD " +
                  num(m.offset_md, 8) + " m: " + st;
@@ -112,7 +98,7 @@ int write_clearance(const ClearanceCliOptions &o, Context &ctx, io::Format forma
             t.rows.push_back({offsets[i], r.ref_md, r.ref_tvd, r.ref_north, r.ref_east, r.offset_md,
                               r.offset_tvd, r.offset_north, r.offset_east, r.bearing / units::kDeg,
                               r.distance, r.ref_pcr, r.offset_pcr, r.calc_hole, r.sf, r.masd,
-                              r.separation, status_of(r.sf, policy)});
+                              r.separation, io::clearance_status(r.sf, policy)});
         }
     }
     if (o.capture) {
@@ -169,11 +155,8 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     co.scan = o.scan == "horizontal"     ? ScanMode::Horizontal
               : o.scan == "normal-plane" ? ScanMode::NormalPlane
                                          : ScanMode::ThreeD;
-    const std::vector<Threshold> policy = read_policy(o.policy);
-    double stop = 0;
-    for (const auto &t : policy)
-        if (t.name == "stop")
-            stop = t.below;
+    const std::vector<Threshold> policy = io::read_clearance_policy(o.policy);
+    const double stop = io::clearance_stop(policy);
     if (o.correlated && o.independent)
         throw InputError({"--independent", 0, 0, ""},
                          "given with --correlated; expected one sigma combination");
@@ -428,11 +411,6 @@ int execute(const ClearanceCliOptions &o, Context &ctx) {
     return write_clearance(o, ctx, format, rule, wells, offsets, results, policy, stop);
 }
 
-// The diameter of a well: the CLI option, else the survey's hole_diameter metadata.
-double hole_diameter(const Survey &s, const std::string &path, const std::string &cli_diameter,
-                     const char *option) {
-    return io::hole_diameter(s, path, cli_diameter, option).metres;
-}
 
 // A program file (docs/survey-program.md §3) rather than a survey: a .yaml/.yml name, or a
 // first line (after blank and '#' lines) that starts with "program_format:".
@@ -487,13 +465,13 @@ OffsetResult sidetrack_pair(const ClearanceCliOptions &o, Context &ctx, const Cl
     io::SurveyReadResult ref_read = io::read_survey_csv_file(ref_spec.file.survey, ctx.in, ro);
     const Survey &ref_survey = ref_read.survey;
     const WellTools &ref_tools = off.owners.at(1).tools;
-    const Vec3 slot{meta_number(ref_survey, "slot_north_m", true),
-                    meta_number(ref_survey, "slot_east_m", true),
-                    meta_number(ref_survey, "slot_tvd_m", false)};
-    const double ref_d = hole_diameter(ref_survey, ref_spec.file.survey, o.reference_diameter,
-                                       "--reference-diameter");
-    const double off_d = hole_diameter(off.well.survey, off_spec.file.survey, o.offset_diameter,
-                                       "--offset-diameter");
+    const Vec3 slot = io::survey_slot(ref_survey);
+    const double ref_d = io::hole_diameter(ref_survey, ref_spec.file.survey,
+                                           o.reference_diameter, "--reference-diameter")
+                             .metres;
+    const double off_d = io::hole_diameter(off.well.survey, off_spec.file.survey,
+                                           o.offset_diameter, "--offset-diameter")
+                             .metres;
     const double kop_md = off.well.survey.md[off.well.kop_index];
     // The last station the two wells share (the parent station at or above the KOP).
     const std::size_t m = off.well.kop_interpolated ? off.well.kop_index - 1 : off.well.kop_index;
