@@ -87,6 +87,26 @@ TEST(AppendNumber, NearTiesSubnormalsAndExtremesMatchToChars) {
     EXPECT_EQ(ours(9.9999999995, 10), "9.999999999"); // the double is just below the tie
 }
 
+// Powers of ten and their neighbours, where the decimal exponent changes: the exponent is read
+// from a table of (inexact below 1) powers, so both sides of each must still be right.
+TEST(AppendNumber, PowersOfTenAndNeighboursMatchToChars) {
+    for (int ex = -40; ex <= 40; ++ex) {
+        const double p = std::pow(10.0, ex);
+        double v = p;
+        for (int step = 0; step < 4; ++step) v = std::nextafter(v, 0.0);
+        for (int step = 0; step < 9; ++step, v = std::nextafter(v, 1e308))
+            for (int d = 1; d <= 17; ++d) {
+                ASSERT_EQ(ours(v, d), reference(v, d)) << v << " at " << d << " digits";
+                ASSERT_EQ(ours(-v, d), reference(-v, d)) << -v << " at " << d << " digits";
+            }
+        // 9.99..95 10^(ex-1) style values that round up into the next decade
+        for (int d = 1; d <= 15; ++d) {
+            const double w = p * (1.0 - 0.4 * std::pow(10.0, -d));
+            ASSERT_EQ(ours(w, d), reference(w, d)) << w << " at " << d << " digits";
+        }
+    }
+}
+
 } // namespace
 
 // ---- Escaping: names from users (model short_name, file names, term codes) in every format ----

@@ -5,7 +5,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 namespace eou::io {
@@ -58,96 +60,135 @@ double scale_pow10(double a, int p) {
 
 } // namespace
 
+namespace {
+
+// 10^i for i in [-kPowOffset, kPowOffset] (the nearest doubles): the decimal exponent of a
+// value in one comparison.
+constexpr int kPowOffset = 30;
+constexpr double kPow10Signed[] = {
+    1e-30, 1e-29, 1e-28, 1e-27, 1e-26, 1e-25, 1e-24, 1e-23, 1e-22, 1e-21, 1e-20, 1e-19, 1e-18,
+    1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9,  1e-8,  1e-7,  1e-6,  1e-5,
+    1e-4,  1e-3,  1e-2,  1e-1,  1e0,   1e1,   1e2,   1e3,   1e4,   1e5,   1e6,   1e7,   1e8,
+    1e9,   1e10,  1e11,  1e12,  1e13,  1e14,  1e15,  1e16,  1e17,  1e18,  1e19,  1e20,  1e21,
+    1e22,  1e23,  1e24,  1e25,  1e26,  1e27,  1e28,  1e29,  1e30};
+
+// "00" .. "99".
+constexpr char kDigitPairs[] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                               "8081828384858687888990919293949596979899";
+
+// The `n` decimal digits of m (m < 10^n), most significant first, two at a time.
+inline void put_digits(char* d, unsigned long long m, int n) {
+    while (n >= 2) {
+        const auto r = static_cast<unsigned>(m % 100);
+        m /= 100;
+        n -= 2;
+        std::memcpy(d + n, kDigitPairs + 2 * r, 2);
+    }
+    if (n) d[0] = static_cast<char>('0' + m);
+}
+
+char* to_chars_general(char* p, double value, int digits) {
+    char* const end = p + 40;
+    return std::to_chars(p, end, value, std::chars_format::general, digits).ptr;
+}
+
 // printf("%.*g") semantics, exact: a fast path scales the value to a `digits`-digit integer,
 // and values within ~1e-13 of a rounding half go to std::to_chars, so every output equals
 // correctly rounded decimal (table_test.cpp: 18 M values incl. ties, subnormals, -0). About
-// 2x faster than to_chars and 3x faster than fmt at 10 digits.
-void append_number(std::string& out, double value, int digits) {
+// 3x faster than to_chars at 10 digits. Needs 48 bytes of room at p (writes past the number
+// but returns its end).
+char* format_number(char* p, double value, int digits) {
     if (!std::isfinite(value)) {
-        out += std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
-        return;
+        const char* t = std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+        while (*t) *p++ = *t++;
+        return p;
     }
     if (value == 0.0) {
-        out += '0'; // no "-0"
-        return;
+        *p++ = '0'; // no "-0"
+        return p;
     }
-    if (digits < 1 || digits > 15) {
-        char buf[64];
-        auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, digits);
-        out.append(buf, res.ptr);
-        return;
-    }
+    if (digits < 1 || digits > 15) return to_chars_general(p, value, digits);
     const double a = std::fabs(value);
-    int b2 = 0;
-    std::frexp(a, &b2); // a = f 2^b2, f in [0.5, 1): log10(a) within one of (b2-1) log10(2)
-    int e = ((b2 - 1) * 78913) >> 18; // floor((b2 - 1) log10 2) for |b2| < 2000
+    std::uint64_t bits;
+    std::memcpy(&bits, &a, sizeof bits);
+    const int biased = static_cast<int>(bits >> 52);
+    if (biased == 0) return to_chars_general(p, value, digits); // subnormal
+    const int b2 = biased - 1022; // a = f 2^b2, f in [0.5, 1)
+    // floor(log10 a) is e or e + 1 with e = floor((b2 - 1) log10 2) (|b2| < 2000).
+    int e = ((b2 - 1) * 78913) >> 18;
+    if (e + 1 >= -kPowOffset && e + 1 <= kPowOffset && a >= kPow10Signed[e + 1 + kPowOffset]) ++e;
     const auto lo = static_cast<unsigned long long>(kPow10[digits - 1]);
     const auto hi = static_cast<unsigned long long>(kPow10[digits]);
-    // Scaled values are below 1e16, so adding 0.5 and truncating rounds exactly.
-    // Exact like printf: x carries a relative error below ~4e-15 (one rounding per factor of
-    // scale_pow10, at most 15 of them), so rounding x gives the digits of the exact value unless
-    // x lies that close to a half (at any exponent tried: a carry into a new digit is decided
-    // there too). For those (about 1 value in 5000 at 10 digits, every value from 13 digits up)
-    // the correctly rounded std::to_chars decides.
+    // Scaled values are below 1e16, so the integer part and fraction are exact.
+    // Exact like printf: with |digits - 1 - e| <= 22 the scaling is one correctly rounded
+    // multiplication or division (relative error below 1.2e-16; beyond, scale_pow10's chain
+    // stays below ~4e-15), so the digits of x are those of the exact value unless x lies within
+    // x * 1e-13 of a half (at any exponent tried: a carry into a new digit is decided there
+    // too). Those (about 1 value in 5000 at 10 digits, every value from 13 digits up) go to the
+    // correctly rounded std::to_chars.
     bool near_half = false;
     auto scaled = [&](int ex) {
         const double x = scale_pow10(a, digits - 1 - ex);
-        near_half = near_half || std::fabs(x - std::floor(x) - 0.5) <= x * 1e-13;
-        return static_cast<unsigned long long>(x + 0.5);
+        const auto t = static_cast<unsigned long long>(x);
+        const double frac = x - static_cast<double>(t);
+        near_half = near_half || std::fabs(frac - 0.5) <= x * 1e-13;
+        return t + (frac >= 0.5 ? 1u : 0u);
     };
     unsigned long long m = scaled(e);
     for (int guard = 0; guard < 3 && (m < lo || m >= hi); ++guard) {
-        e += m < lo ? -1 : 1; // estimate off by one, or rounding carried into a new digit
+        e += m < lo ? -1 : 1; // a power of ten inexact in the table, or rounding carried
         m = scaled(e);
     }
-    if (near_half) {
-        char buf[64];
-        auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, digits);
-        out.append(buf, res.ptr);
-        return;
-    }
+    if (near_half) return to_chars_general(p, value, digits);
     if (m >= hi) m = lo; // 9.99...95 rounded up at the new exponent: exactly 10^(digits-1)
-    char d[24];
-    for (int i = digits - 1; i >= 0; --i) {
-        d[i] = static_cast<char>('0' + m % 10);
-        m /= 10;
-    }
     int nd = digits;
-    while (nd > 1 && d[nd - 1] == '0') --nd; // %g strips trailing zeros
-    char buf[48];
-    char* p = buf;
+    while (nd > 1 && m % 10 == 0) { // %g strips trailing zeros
+        m /= 10;
+        --nd;
+    }
     if (value < 0) *p++ = '-';
-    auto put = [&p](const char* src, int n) {
-        for (int i = 0; i < n; ++i) *p++ = src[i];
-    };
+    // The digits go to d, then to p by fixed-size copies (the slack past the digits is
+    // overwritten or not counted): no byte loops of variable length.
+    char d[32];
+    put_digits(d, m, nd);
     if (e < -4 || e >= digits) {
-        *p++ = d[0];
-        if (nd > 1) {
-            *p++ = '.';
-            put(d + 1, nd - 1);
-        }
+        p[0] = d[0];
+        p[1] = '.';
+        std::memcpy(p + 2, d + 1, 16);
+        p += nd > 1 ? nd + 1 : 1;
         *p++ = 'e';
         *p++ = e < 0 ? '-' : '+';
         const int ae = e < 0 ? -e : e;
         if (ae >= 100) *p++ = static_cast<char>('0' + ae / 100);
-        *p++ = static_cast<char>('0' + (ae / 10) % 10);
-        *p++ = static_cast<char>('0' + ae % 10);
+        *p++ = kDigitPairs[2 * (ae % 100)];
+        *p++ = kDigitPairs[2 * (ae % 100) + 1];
     } else if (e >= 0) {
         if (nd <= e + 1) {
-            put(d, nd);
-            for (int i = 0; i < e + 1 - nd; ++i) *p++ = '0';
+            std::memcpy(p, d, 16);
+            std::memset(p + nd, '0', 16);
+            p += e + 1;
         } else {
-            put(d, e + 1);
+            std::memcpy(p, d, 16);
+            p += e + 1;
             *p++ = '.';
-            put(d + e + 1, nd - e - 1);
+            std::memcpy(p, d + e + 1, 16);
+            p += nd - e - 1;
         }
     } else {
-        *p++ = '0';
-        *p++ = '.';
-        for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-        put(d, nd);
+        std::memcpy(p, "0.000000", 8);
+        p += 1 - e;
+        std::memcpy(p, d, 16);
+        p += nd;
     }
-    out.append(buf, static_cast<std::size_t>(p - buf));
+    return p;
+}
+
+} // namespace
+
+void append_number(std::string& out, double value, int digits) {
+    char buf[64];
+    out.append(buf, static_cast<std::size_t>(format_number(buf, value, digits) - buf));
 }
 
 namespace {
@@ -375,8 +416,11 @@ void TableWriter::number(double v) {
         if (format_ == Format::Json) return raw_cell("null", false);
     }
     if (format_ == Format::Csv && pick_.empty()) { // the hot path of `eou run`: straight into the buffer
-        if (field_ > 0) buf_ += ',';
-        append_number(buf_, v, options_.significant_digits);
+        char cell[64];
+        char* p = cell;
+        if (field_ > 0) *p++ = ',';
+        p = format_number(p, v, options_.significant_digits);
+        buf_.append(cell, static_cast<std::size_t>(p - cell));
         ++field_;
         return;
     }
