@@ -156,28 +156,51 @@ private:
     std::exception_ptr pending_;
 };
 
-// The batch run on two threads: the calling thread computes block k+1 (WellRun::next) while
-// a worker writes the rows of block k through the one writer, blocks in order. Two blocks are
-// in flight at most, so memory stays constant. A failure of the worker stops the run: the
-// calling thread sees no free block, and rethrows it after finish().
+// The batch run on two threads. The calling thread computes block k+1 (WellRun::next) while
+// the rows of block k are formatted and written. With `split`, a block's rows are formatted in
+// kPieces pieces, each into its own TableWriter part, by whichever thread is free (the worker,
+// or the calling thread while it waits for a free block), and the worker appends the parts to
+// the writer in block order; without it (rows that depend on the rows before them) the worker
+// formats each block into the writer itself, in order. kSlots blocks are in flight at most, so
+// memory stays constant. A failure while formatting stops the run at that piece: the rows
+// before it are written, and the calling thread sees no free block and rethrows it after
+// finish().
 class BlockPipeline {
 public:
-    explicit BlockPipeline(std::function<void(const WellRun::Block&)> write)
-        : write_(std::move(write)) {}
+    // format(block, first, last, out): rows [first, last) of block into out.
+    using Format = std::function<void(WellRun::Block&, std::size_t, std::size_t, io::TableWriter&)>;
+    BlockPipeline(io::TableWriter& writer, Format format, bool split)
+        : writer_(writer), format_(std::move(format)), split_(split) {
+        for (Slot& s : slots_)
+            for (Piece& p : s.pieces) p.part.emplace(writer.part());
+    }
     BlockPipeline(const BlockPipeline&) = delete;
     BlockPipeline& operator=(const BlockPipeline&) = delete;
     ~BlockPipeline() { finish(); }
     // std::system_error when the system refuses the thread (the caller then runs on one).
     void start() { worker_ = std::thread([this] { work(); }); }
-    // The block to compute next once the worker has released it; null after a worker failure.
+    // The block to compute next once one is free (formatting pieces meanwhile); null after a
+    // failure.
     WellRun::Block* free_block() {
         std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [this] { return error_ || submitted_ - written_ < kSlots; });
-        return error_ ? nullptr : &blocks_[submitted_ % kSlots];
+        for (;;) {
+            if (error_) return nullptr;
+            if (submitted_ - written_ < kSlots) return &slots_[submitted_ % kSlots].block;
+            if (!split_ || !format_one(lock)) cv_.wait(lock);
+        }
     }
     void submit() {
+        own_per_term(slots_[submitted_ % kSlots]);
         {
             std::lock_guard<std::mutex> lock(mu_);
+            Slot& s = slots_[submitted_ % kSlots];
+            const std::size_t n = s.block.rows.size();
+            for (std::size_t i = 0; i < kPieces; ++i) {
+                s.pieces[i].first = n * i / kPieces;
+                s.pieces[i].last = n * (i + 1) / kPieces;
+                s.pieces[i].state = Piece::Todo;
+                s.pieces[i].error = nullptr;
+            }
             ++submitted_;
         }
         cv_.notify_all();
@@ -188,7 +211,7 @@ public:
         return written_;
     }
     std::size_t submitted() const { return submitted_; } // the calling thread's own count
-    // Waits until every submitted block is written (or the worker failed) and joins it.
+    // Waits until every submitted block is written (or formatting failed) and joins the worker.
     void finish() {
         if (!worker_.joinable()) return;
         {
@@ -201,34 +224,117 @@ public:
     std::exception_ptr error() const { return error_; } // after finish()
 
 private:
-    static constexpr std::size_t kSlots = 2;
-    void work() noexcept {
-        for (;;) {
-            std::size_t k;
-            {
-                std::unique_lock<std::mutex> lock(mu_);
-                cv_.wait(lock, [this] { return stop_ || written_ < submitted_; });
-                if (written_ == submitted_) return; // stopped, nothing left
-                k = written_;
+    static constexpr std::size_t kSlots = 4, kPieces = 4;
+    struct Piece {
+        enum State { Todo, Busy, Done } state = Done;
+        std::size_t first = 0, last = 0;
+        std::optional<io::TableWriter> part;
+        std::exception_ptr error;
+    };
+    struct Slot {
+        WellRun::Block block;
+        Piece pieces[kPieces];
+        std::vector<double> per_term; // the block's own copy of raw.per_term
+    };
+
+    // A block's per-term covariances point into the propagator's buffers, which the next
+    // block reuses: a block handed to the other thread gets its own copy (before submit).
+    static void own_per_term(Slot& s) {
+        auto& pt = s.block.raw.per_term;
+        const std::size_t n = s.block.raw.count;
+        s.per_term.resize(pt.size() * 6 * n);
+        double* dst = s.per_term.data();
+        for (auto& term : pt)
+            for (const double*& c : term) {
+                std::copy(c, c + n, dst);
+                c = dst;
+                dst += n;
             }
-            try {
-                write_(blocks_[k % kSlots]);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(mu_);
-                error_ = std::current_exception();
-                cv_.notify_all();
-                return;
-            }
-            {
-                std::lock_guard<std::mutex> lock(mu_);
-                ++written_;
-            }
-            cv_.notify_all();
-        }
     }
 
-    std::function<void(const WellRun::Block&)> write_;
-    WellRun::Block blocks_[kSlots];
+    // Formats the first piece nobody has taken (oldest block first); false when there is none.
+    // Called with the lock held; releases it while formatting.
+    bool format_one(std::unique_lock<std::mutex>& lock) {
+        for (std::size_t k = written_; k < submitted_; ++k) {
+            Slot& s = slots_[k % kSlots];
+            for (Piece& p : s.pieces) {
+                if (p.state != Piece::Todo) continue;
+                p.state = Piece::Busy;
+                lock.unlock();
+                try {
+                    format_(s.block, p.first, p.last, *p.part);
+                } catch (...) {
+                    p.error = std::current_exception();
+                }
+                lock.lock();
+                p.state = Piece::Done;
+                cv_.notify_all();
+                return true;
+            }
+        }
+        return false;
+    }
+    bool oldest_done() const {
+        if (written_ == submitted_) return false;
+        for (const Piece& p : slots_[written_ % kSlots].pieces)
+            if (p.state != Piece::Done) return false;
+        return true;
+    }
+    // Appends the pieces of the oldest block in order; the error of the first failed one.
+    std::exception_ptr commit(Slot& s) {
+        for (Piece& p : s.pieces) {
+            writer_.append(*p.part);
+            if (p.error) return p.error;
+        }
+        return nullptr;
+    }
+    void work() noexcept {
+        std::unique_lock<std::mutex> lock(mu_);
+        for (;;) {
+            if (written_ == submitted_ && stop_) return;
+            if (written_ < submitted_ && !split_) {
+                Slot& s = slots_[written_ % kSlots];
+                lock.unlock();
+                std::exception_ptr e;
+                try {
+                    format_(s.block, 0, s.block.rows.size(), writer_);
+                } catch (...) {
+                    e = std::current_exception();
+                }
+                lock.lock();
+                if (!finish_block(e)) return;
+            } else if (oldest_done()) {
+                Slot& s = slots_[written_ % kSlots];
+                lock.unlock();
+                std::exception_ptr e;
+                try {
+                    e = commit(s);
+                } catch (...) {
+                    e = std::current_exception(); // the stream refused the bytes
+                }
+                lock.lock();
+                if (!finish_block(e)) return;
+            } else if (!format_one(lock)) {
+                cv_.wait(lock);
+            }
+        }
+    }
+    // The oldest block is written (e: its failure). False when the worker stops. Lock held.
+    bool finish_block(std::exception_ptr e) {
+        if (e) {
+            error_ = e;
+            cv_.notify_all();
+            return false;
+        }
+        ++written_;
+        cv_.notify_all();
+        return true;
+    }
+
+    io::TableWriter& writer_;
+    Format format_;
+    bool split_;
+    Slot slots_[kSlots];
     std::mutex mu_;
     std::condition_variable cv_;
     std::size_t submitted_ = 0, written_ = 0;
@@ -377,10 +483,15 @@ int execute(const RunOptions& o, Context& ctx) {
     rs.propagation.time = o.well.time_base();
     rs.follow = follow;
     // Computing and writing overlap on two threads (BlockPipeline) in a batch run whose rows
-    // need nothing but the writer; follow mode, --tolerance, --offset and --per-term stay on one.
+    // need nothing but the writer; follow mode, --tolerance and --offset stay on one.
     const unsigned cores = std::thread::hardware_concurrency();
     const bool parallel = (o.jobs == 0 ? cores != 1 : o.jobs > 1) && !follow && !live.active() &&
-                          !clearance.active() && !o.per_term;
+                          !clearance.active();
+    // Rows that depend only on their station are formatted in pieces on both threads, and
+    // their K-sigma values derived there too (most of a row's cost after the engine's); a
+    // --stations selection (which holds a row until the next) is formatted in order.
+    const bool split = parallel && selection.all();
+    rs.derive_rows = !split;
     std::unique_ptr<BlockPipeline> pipeline; // while it runs, warnings wait for the rows before them
     std::vector<std::pair<std::size_t, std::string>> deferred; // (blocks written first, warning)
     auto warn = [&ctx, &bar](const std::string& w) {
@@ -513,10 +624,26 @@ int execute(const RunOptions& o, Context& ctx) {
     bool exceeded = false;
     const double lu = ou.metres, cu2 = ou.metres * ou.metres;
     // One station's rows; terms: 6 per term then the 6 of TOTAL (per-term format only).
-    auto write = [&](const StationRow& r, std::uint8_t vf, const std::string& status,
-                     const LiveClearance::Cells& cl, const std::vector<double>& terms) {
+    // The term column's text and the leg column's (per-term format), made once: the rows are
+    // formatted on two threads while the run goes on.
+    std::vector<std::string> term_code, term_leg;
+    for (std::size_t t = 0; t < run.terms().size(); ++t) {
+        term_code.push_back(run.terms()[t]->code);
+        const std::size_t leg = run.term_leg(t);
+        term_leg.push_back(leg == WellRun::kWholeWell ? std::string("well") : std::to_string(leg + 1));
+    }
+    term_code.emplace_back("TOTAL");
+    term_leg.emplace_back();
+    const std::vector<std::string> leg_text = [&] {
+        std::vector<std::string> v;
+        for (std::size_t l = 0; l < tools.legs.size(); ++l) v.push_back(std::to_string(l + 1));
+        return v;
+    }();
+    auto write = [&](io::TableWriter& rw, const StationRow& r, std::uint8_t vf,
+                     const std::string& status, const LiveClearance::Cells& cl,
+                     const std::vector<double>& terms) {
         if (o.per_term) {
-            const std::size_t nt = run.terms().size();
+            const std::size_t nt = term_code.size() - 1;
             for (std::size_t t = 0; t <= nt; ++t) {
                 if (t == nt && tools.tie_on.has_cov) {
                     const Cov6& c = tools.tie_on.cov;
@@ -529,13 +656,8 @@ int execute(const RunOptions& o, Context& ctx) {
                 }
                 rw.begin_row();
                 rw.number(r.md / lu);
-                if (spec.given) {
-                    const std::size_t leg = t < nt ? run.term_leg(t) : 0;
-                    rw.text(t == nt                      ? std::string()
-                            : leg == WellRun::kWholeWell ? std::string("well")
-                                                         : std::to_string(leg + 1));
-                }
-                rw.text(t < nt ? run.terms()[t]->code : std::string("TOTAL"));
+                if (spec.given) rw.text(term_leg[t]);
+                rw.text(term_code[t]);
                 for (int comp = 0; comp < 6; ++comp) rw.number(terms[6 * t + comp] / cu2);
                 rw.end_row();
             }
@@ -543,7 +665,7 @@ int execute(const RunOptions& o, Context& ctx) {
         }
         rw.begin_row();
         io::write_station_cells(rw, r, lu, true, lu);
-        if (spec.given) rw.text(std::to_string(r.leg + 1));
+        if (spec.given) rw.text(leg_text[r.leg]);
         rw.text(ValidityCheck::names(vf));
         if (live.active()) rw.text(status);
         if (clearance.active()) {
@@ -564,29 +686,53 @@ int execute(const RunOptions& o, Context& ctx) {
     LiveClearance::Cells cur_cl, held_cl;
     bool holding = false;
     std::vector<double> cur_terms, held_terms;
+    // --strict: a station outside its model's validity stops the run.
+    auto check_strict = [&](const StationRow& r) {
+        const std::uint8_t vf = r.validity; // validity[r.leg]'s rules, evaluated by WellRun
+        if (!vf || !o.strict) return;
+        const ValidityCheck& vc = validity[r.leg];
+        throw InputError({survey.source, r.line, 0, ""},
+                         "station at MD " + num_text(r.md) + " m, inclination " + deg_text(r.inc) +
+                             " deg, is outside the validity of " + "model " +
+                             tools.legs[r.leg].model->info.short_name + " (" + vc.rule_text(vf) +
+                             "; rules broken: " + ValidityCheck::names(vf) +
+                             "); expected stations the model covers, or run without "
+                             "--strict to get them flagged in the flags column");
+    };
+    // --per-term: the station's 6 covariances per term, then the 6 of TOTAL.
+    auto fill_terms = [&](const WellRun::Block& b, const StationRow& r, std::vector<double>& terms) {
+        if (!o.per_term) return;
+        const std::size_t j = r.index - b.raw.first;
+        const std::size_t nt = b.raw.per_term.size();
+        terms.resize(6 * (nt + 1));
+        for (std::size_t t = 0; t < nt; ++t)
+            for (int comp = 0; comp < 6; ++comp) terms[6 * t + comp] = b.raw.per_term[t][comp][j];
+        const double tot[6] = {r.cov.nn, r.cov.ee, r.cov.vv, r.cov.ne, r.cov.nv, r.cov.ev};
+        for (int comp = 0; comp < 6; ++comp) terms[6 * nt + comp] = tot[comp];
+    };
+    // Rows [first, last) of a block into `out`, for a run whose rows depend on nothing but their
+    // station (no --stations selection, tolerance or offsets): the pieces of the pipeline.
+    auto format_rows = [&](WellRun::Block& b, std::size_t first, std::size_t last,
+                           io::TableWriter& out) {
+        std::vector<double> terms;
+        const LiveClearance::Cells no_cells;
+        for (std::size_t i = first; i < last; ++i) {
+            StationRow& r = b.rows[i];
+            r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid); // RunSettings::derive_rows off
+            check_strict(r);
+            fill_terms(b, r, terms);
+            write(out, r, r.validity, std::string(), no_cells, terms);
+        }
+    };
     // One block's rows: checked, judged and written in order (on the pipeline's worker when
     // there is one).
-    auto write_block = [&](const WellRun::Block& b) {
-        for (const StationRow& r : b.rows) {
-            const ValidityCheck& vc = validity[r.leg];
-            const std::uint8_t vf = r.validity; // vc's rules, evaluated by WellRun
-            if (vf && o.strict)
-                throw InputError({survey.source, r.line, 0, ""},
-                                 "station at MD " + num_text(r.md) + " m, inclination " +
-                                     deg_text(r.inc) + " deg, is outside the validity of " +
-                                     "model " + tools.legs[r.leg].model->info.short_name + " (" +
-                                     vc.rule_text(vf) + "; rules broken: " +
-                                     ValidityCheck::names(vf) +
-                                     "); expected stations the model covers, or run without "
-                                     "--strict to get them flagged in the flags column");
-            if (o.per_term) {
-                const std::size_t j = r.index - b.raw.first;
-                cur_terms.resize(6 * (b.raw.per_term.size() + 1));
-                for (std::size_t t = 0; t < b.raw.per_term.size(); ++t)
-                    for (int comp = 0; comp < 6; ++comp) cur_terms[6 * t + comp] = b.raw.per_term[t][comp][j];
-                const double tot[6] = {r.cov.nn, r.cov.ee, r.cov.vv, r.cov.ne, r.cov.nv, r.cov.ev};
-                for (int comp = 0; comp < 6; ++comp) cur_terms[6 * b.raw.per_term.size() + comp] = tot[comp];
-            }
+    auto write_block = [&](const WellRun::Block& b, std::size_t first, std::size_t last,
+                           io::TableWriter& rw) {
+        for (std::size_t i = first; i < last; ++i) {
+            const StationRow& r = b.rows[i];
+            const std::uint8_t vf = r.validity;
+            check_strict(r);
+            fill_terms(b, r, cur_terms);
             alerts.clear();
             clearance_alerts.clear();
             std::string status;
@@ -597,10 +743,10 @@ int execute(const RunOptions& o, Context& ctx) {
             if (clearance.active())
                 clearance.evaluate(r, azimuth_offset, survey.source, cur_cl, clearance_alerts);
             if (selection.all()) {
-                write(r, vf, status, cur_cl, cur_terms);
+                write(rw, r, vf, status, cur_cl, cur_terms);
             } else {
                 if (holding && selection.keep(held))
-                    write(held, held_flags, held_status, held_cl, held_terms);
+                    write(rw, held, held_flags, held_status, held_cl, held_terms);
                 held = r;
                 held_flags = vf;
                 held_status = status;
@@ -634,7 +780,14 @@ int execute(const RunOptions& o, Context& ctx) {
     WellRun::Block b;
     try {
     if (parallel) {
-        pipeline = std::make_unique<BlockPipeline>(write_block);
+        if (split)
+            pipeline = std::make_unique<BlockPipeline>(rw, format_rows, true);
+        else
+            pipeline = std::make_unique<BlockPipeline>(
+                rw,
+                [&](WellRun::Block& blk, std::size_t first, std::size_t last,
+                    io::TableWriter& out) { write_block(blk, first, last, out); },
+                false);
         try {
             pipeline->start();
         } catch (const std::system_error&) {
@@ -659,12 +812,13 @@ int execute(const RunOptions& o, Context& ctx) {
         if (failure) std::rethrow_exception(failure);
         pipeline.reset();
     } else {
-        while (run.next(b)) write_block(b);
+        while (run.next(b)) write_block(b, 0, b.rows.size(), rw);
     }
     if (holding && selection.keep_last(held))
-        write(held, held_flags, held_status, held_cl, held_terms);
+        write(rw, held, held_flags, held_status, held_cl, held_terms);
     selection.finish();
     } catch (...) {
+        pipeline.reset(); // its worker uses the writer: joined before the writer goes
         // Followed: the rows computed before the error are written out, not dropped with it.
         if (follow) {
             rw.flush_rows();

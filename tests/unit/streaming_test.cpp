@@ -389,7 +389,8 @@ TEST(StreamingCli, MillionRawReadingsSurveyPipedIntoRunUnderA64MegabyteLimit) {
 namespace {
 
 // eou run computes the next block on one thread while another writes the last block's rows
-// (--jobs, docs/cli.md "eou run"): 200,001 stations are four blocks, and every output, warning
+// (--jobs, docs/cli.md "eou run"): 200,001 stations are four reading chunks and 782 blocks of
+// 256, formatted in pieces on both threads, and every output, warning
 // and error must be the same as on one thread, byte for byte.
 struct RunOutput {
     int exit_code;
@@ -468,6 +469,29 @@ TEST(StreamingCli, TwoThreadsWriteTheSameBytesAsOne) {
     EXPECT_NE(strict.err.find(steep_survey + ":150002"), std::string::npos) << strict.err;
     EXPECT_EQ(strict.file, "<none>");
     expect_same_on_two_threads(gyro, out);
+
+    // --per-term (one row per station and term, formatted in pieces too, from the block's own
+    // copy of the per-term covariances) and a three-leg program's leg column: 5,001 stations.
+    std::string short_text;
+    for (std::size_t pos = 0, lines = 0; lines < 5002; ++lines) {
+        const std::size_t end = text.find('\n', pos) + 1;
+        short_text.append(text, pos, end - pos);
+        pos = end;
+    }
+    const std::string short_survey = dir + "/short.csv";
+    eou::test::write_file(short_survey, short_text);
+    std::vector<std::string> short_base = base;
+    short_base[4] = short_survey;
+    std::vector<std::string> per_term = short_base;
+    per_term.push_back("--per-term");
+    expect_same_on_two_threads(per_term, out);
+    std::vector<std::string> legs = {"run", "--leg", "models/iscwsa-mwd-rev5.yaml:15000",
+                                     "--leg", "models/iscwsa-mwd-rev4.yaml:30000", "--leg",
+                                     "models/iscwsa-mwd-rev5.yaml:end"};
+    legs.insert(legs.end(), short_base.begin() + 3, short_base.end());
+    expect_same_on_two_threads(legs, out);
+    legs.push_back("--per-term");
+    expect_same_on_two_threads(legs, out);
 
     // A bad line in the last block: exit 2, the line named, no file, on both paths.
     eou::test::write_file(survey, text + "2000010,2,abc\n");

@@ -77,15 +77,14 @@ constexpr char kDigitPairs[] = "000102030405060708091011121314151617181920212223
                                "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                                "8081828384858687888990919293949596979899";
 
-// The `n` decimal digits of m (m < 10^n), most significant first, two at a time.
-inline void put_digits(char* d, unsigned long long m, int n) {
-    while (n >= 2) {
-        const auto r = static_cast<unsigned>(m % 100);
-        m /= 100;
-        n -= 2;
-        std::memcpy(d + n, kDigitPairs + 2 * r, 2);
-    }
-    if (n) d[0] = static_cast<char>('0' + m);
+// The 8 decimal digits of v (v < 10^8, leading zeros kept) at d, two at a time, in 32-bit
+// arithmetic.
+inline void put_8_digits(char* d, std::uint32_t v) {
+    const std::uint32_t hi = v / 10000, lo = v % 10000;
+    std::memcpy(d, kDigitPairs + 2 * (hi / 100), 2);
+    std::memcpy(d + 2, kDigitPairs + 2 * (hi % 100), 2);
+    std::memcpy(d + 4, kDigitPairs + 2 * (lo / 100), 2);
+    std::memcpy(d + 6, kDigitPairs + 2 * (lo % 100), 2);
 }
 
 char* to_chars_general(char* p, double value, int digits) {
@@ -142,16 +141,16 @@ char* format_number(char* p, double value, int digits) {
     }
     if (near_half) return to_chars_general(p, value, digits);
     if (m >= hi) m = lo; // 9.99...95 rounded up at the new exponent: exactly 10^(digits-1)
-    int nd = digits;
-    while (nd > 1 && m % 10 == 0) { // %g strips trailing zeros
-        m /= 10;
-        --nd;
-    }
     if (value < 0) *p++ = '-';
-    // The digits go to d, then to p by fixed-size copies (the slack past the digits is
-    // overwritten or not counted): no byte loops of variable length.
-    char d[32];
-    put_digits(d, m, nd);
+    // The 16 digits of m (m < 10^15) with leading zeros at buf; its `digits` significant ones
+    // from d on. They go to p by fixed-size copies (the slack past the digits is overwritten
+    // or not counted): no byte loops of variable length.
+    char buf[48];
+    put_8_digits(buf, digits > 8 ? static_cast<std::uint32_t>(m / 100000000u) : 0u);
+    put_8_digits(buf + 8, static_cast<std::uint32_t>(m % 100000000u));
+    const char* const d = buf + 16 - digits;
+    int nd = digits;
+    while (nd > 1 && d[nd - 1] == '0') --nd; // %g strips trailing zeros
     if (e < -4 || e >= digits) {
         p[0] = d[0];
         p[1] = '.';
@@ -477,7 +476,37 @@ void TableWriter::end_row() {
     else buf_ += '\n';
     ++rows_;
     complete_ = buf_.size();
-    if (buf_.size() > kFlushBytes) flush();
+    if (part_) row_ends_.push_back(complete_);
+    else if (buf_.size() > kFlushBytes) flush();
+}
+
+TableWriter TableWriter::part() const {
+    TableWriter w(*this);
+    w.buf_.clear();
+    w.scratch_.clear();
+    w.field_ = w.rows_ = w.complete_ = 0;
+    w.part_ = true;
+    w.row_ends_.clear();
+    return w;
+}
+
+void TableWriter::append(TableWriter& part) {
+    // JSON: a part's first row opens without the separator (its rows_ was 0 there).
+    if (format_ == Format::Json && rows_ && part.rows_) buf_ += ',';
+    // Flushed after the first row that takes the buffer past kFlushBytes, as end_row does.
+    std::size_t start = 0;
+    for (const std::size_t end : part.row_ends_) {
+        if (buf_.size() + (end - start) <= kFlushBytes) continue;
+        buf_.append(part.buf_, start, end - start);
+        flush();
+        start = end;
+    }
+    buf_.append(part.buf_, start, part.complete_ - start);
+    rows_ += part.rows_;
+    complete_ = buf_.size();
+    part.buf_.clear();
+    part.field_ = part.rows_ = part.complete_ = 0;
+    part.row_ends_.clear();
 }
 
 void TableWriter::row(const std::vector<Cell>& cells) {

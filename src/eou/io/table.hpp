@@ -84,6 +84,16 @@ public:
     // stream and flushes it (a followed run, row by row).
     void flush_rows();
 
+    // A writer of rows only, formatting exactly as this one (format, columns, selection,
+    // digits, non-finite policy) into its own buffer: the rows of one long table can be
+    // formatted on several threads, each into its own part, and appended in order. A part never
+    // writes to the stream, and has no header; finish() and flush_rows() are not for parts.
+    TableWriter part() const;
+    // Appends the whole rows of `part` (made by part()) after this writer's rows and empties
+    // `part` for reuse (a row begun in it and not ended is dropped). The stream receives the
+    // same bytes at the same points as if the rows had been written here one by one.
+    void append(TableWriter& part);
+
 private:
     void start_cell();
     void raw_cell(std::string_view text, bool quote_csv);
@@ -100,6 +110,8 @@ private:
     std::string buf_, scratch_;
     std::size_t field_ = 0, rows_ = 0;
     std::size_t complete_ = 0; // bytes of buf_ that are the header and whole rows
+    bool part_ = false;                // made by part(): never flushed
+    std::vector<std::size_t> row_ends_; // a part's row boundaries in buf_ (for append)
 };
 
 // `s` with control characters (C0 except tab, and DEL) written visibly as \n, \r, \xHH: one
