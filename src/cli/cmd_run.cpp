@@ -651,14 +651,18 @@ int execute(const RunOptions& o, Context& ctx) {
                     rw.number(r.md / lu);
                     if (spec.given) rw.text("");
                     rw.text("TIE-ON");
-                    for (double v : {c.nn, c.ee, c.vv, c.ne, c.nv, c.ev}) rw.number(v / cu2);
+                    const double v[6] = {c.nn / cu2, c.ee / cu2, c.vv / cu2,
+                                         c.ne / cu2, c.nv / cu2, c.ev / cu2};
+                    rw.numbers(v, 6);
                     rw.end_row();
                 }
                 rw.begin_row();
                 rw.number(r.md / lu);
                 if (spec.given) rw.text(term_leg[t]);
                 rw.text(term_code[t]);
-                for (int comp = 0; comp < 6; ++comp) rw.number(terms[6 * t + comp] / cu2);
+                double v[6];
+                for (int comp = 0; comp < 6; ++comp) v[comp] = terms[6 * t + comp] / cu2;
+                rw.numbers(v, 6);
                 rw.end_row();
             }
             return;

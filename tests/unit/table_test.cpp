@@ -1,6 +1,8 @@
 // The fast %g formatter of io/table.cpp against std::to_chars (the reference).
 #include "eou/io/table.hpp"
 
+#include "eou/error.hpp"
+
 #include <gtest/gtest.h>
 
 #include <charconv>
@@ -8,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -270,4 +274,106 @@ TEST(TableTrailer, JsonSummaryAfterTheRows) {
     TableWriter w(out, Format::Json, {}, {"md"});
     w.finish();
     EXPECT_EQ(nlohmann::json::parse(out.str()).count("summary"), 0u);
+}
+
+namespace {
+
+using namespace eou::io;
+
+// A table of `rows` rows of 20 number cells and a text cell, written one of three ways: cell by
+// cell (number), a row's numbers at once (numbers), or in parts of a few rows each formatted
+// apart and appended in order (part/append), as `eou run` does on two threads.
+enum class Way { Cells, Numbers, Parts };
+
+std::string table_written(Format format, Way way, std::size_t rows, bool allow_non_finite,
+                          const std::vector<std::string>& select = {}) {
+    std::vector<std::string> columns;
+    for (int c = 0; c < 20; ++c) columns.push_back("c" + std::to_string(c));
+    columns.push_back("note");
+    std::ostringstream out;
+    TableWriter::Options o;
+    o.reject_non_finite = !allow_non_finite;
+    o.select = select;
+    TableWriter w(out, format, {"head"}, columns, o);
+    std::mt19937_64 g(99);
+    std::uniform_real_distribution<double> mant(-10.0, 10.0), ex(-12, 12);
+    TableWriter part = w.part();
+    for (std::size_t r = 0; r < rows; ++r) {
+        double v[20];
+        for (double& x : v) x = mant(g) * std::pow(10.0, std::floor(ex(g)));
+        v[3] = 0.0;
+        if (allow_non_finite && r % 7 == 3) v[r % 20] = r % 2 ? std::nan("") : -HUGE_VAL;
+        TableWriter& dst = way == Way::Parts ? part : w;
+        dst.begin_row();
+        if (way == Way::Cells)
+            for (double x : v) dst.number(x);
+        else
+            dst.numbers(v, 20);
+        dst.text(r % 5 ? "plain" : "a,\"quoted\"|cell");
+        dst.end_row();
+        if (way == Way::Parts && (r % 3 == 2 || r + 1 == rows)) w.append(part);
+    }
+    w.finish({"done"});
+    return out.str();
+}
+
+} // namespace
+
+// numbers() and part()/append() give the bytes of number() cell by cell, in every format, with
+// a column selection, and with non-finite cells (written) across the 64 KiB flushes.
+TEST(TableWriterFast, NumbersAndPartsWriteTheSameBytesAsCells) {
+    for (Format f : {Format::Csv, Format::Markdown, Format::Json})
+        for (bool non_finite : {false, true})
+            for (const std::vector<std::string>& sel :
+                 {std::vector<std::string>{}, std::vector<std::string>{"note", "c2", "c19"}}) {
+                const std::string cells = table_written(f, Way::Cells, 3000, non_finite, sel);
+                ASSERT_GT(cells.size(), 100000u); // past a flush
+                EXPECT_EQ(table_written(f, Way::Numbers, 3000, non_finite, sel), cells);
+                EXPECT_EQ(table_written(f, Way::Parts, 3000, non_finite, sel), cells);
+            }
+    EXPECT_EQ(table_written(Format::Json, Way::Parts, 0, false), table_written(Format::Json, Way::Cells, 0, false));
+}
+
+// A non-finite number refused by numbers() names its column, as number() does.
+TEST(TableWriterFast, NumbersRefuseNonFiniteNamingTheColumn) {
+    std::ostringstream out;
+    TableWriter w(out, Format::Csv, {}, {"a", "b", "c"});
+    w.begin_row();
+    const double v[3] = {1.0, 2.0, std::nan("")};
+    try {
+        w.numbers(v, 3);
+        FAIL() << "no error";
+    } catch (const eou::NumericError& e) {
+        EXPECT_NE(std::string(e.what()).find("column 'c'"), std::string::npos) << e.what();
+    }
+}
+
+// The stream sees the same bytes at the same points (flushes) whether rows are written one
+// by one or appended from parts: what reaches a pipe before an error is the same.
+TEST(TableWriterFast, AppendFlushesWhereRowByRowWouldHave) {
+    struct CountingBuf : std::stringbuf {
+        std::vector<std::size_t> writes;
+        std::streamsize xsputn(const char* s, std::streamsize n) override {
+            writes.push_back(static_cast<std::size_t>(n));
+            return std::stringbuf::xsputn(s, n);
+        }
+    };
+    auto writes = [](bool parts) {
+        CountingBuf buf;
+        std::ostream os(&buf);
+        TableWriter w(os, Format::Csv, {}, {"x", "y"});
+        TableWriter part = w.part();
+        for (int r = 0; r < 20000; ++r) {
+            TableWriter& dst = parts ? part : w;
+            dst.begin_row();
+            dst.number(r * 1.25);
+            dst.number(1.0 / (r + 1));
+            dst.end_row();
+            if (parts && r % 100 == 99) w.append(part);
+        }
+        return buf.writes; // before finish: the flushes made while writing
+    };
+    const auto one = writes(false);
+    ASSERT_GT(one.size(), 3u);
+    EXPECT_EQ(writes(true), one);
 }

@@ -49,31 +49,33 @@ void write_station_cells(TableWriter &w, const StationRow &r, double lu, bool or
         c.nv /= f;
         c.ev /= f;
     }
-    w.number(r.md / lu);
-    w.number(r.inc / units::kDeg);
-    w.number(r.azi / units::kDeg);
-    w.number(r.north / lu);
-    w.number(r.east / lu);
-    w.number(r.tvd / lu);
-    w.number(c.nn);
-    w.number(c.ee);
-    w.number(c.vv);
-    w.number(c.ne);
-    w.number(c.nv);
-    w.number(c.ev);
-    w.number(u.sigma_n / lu);
-    w.number(u.sigma_e / lu);
-    w.number(u.sigma_v / lu);
-    w.number(u.horizontal.major / lu);
-    w.number(u.horizontal.minor / lu);
-    w.number(u.horizontal.major_azi / units::kDeg);
+    double v[27] = {r.md / lu,
+                    r.inc / units::kDeg,
+                    r.azi / units::kDeg,
+                    r.north / lu,
+                    r.east / lu,
+                    r.tvd / lu,
+                    c.nn,
+                    c.ee,
+                    c.vv,
+                    c.ne,
+                    c.nv,
+                    c.ev,
+                    u.sigma_n / lu,
+                    u.sigma_e / lu,
+                    u.sigma_v / lu,
+                    u.horizontal.major / lu,
+                    u.horizontal.minor / lu,
+                    u.horizontal.major_azi / units::kDeg};
+    std::size_t n = 18;
     for (double a : u.ellipsoid.axis)
-        w.number(a / lu);
+        v[n++] = a / lu;
     if (orientation)
         for (int i = 0; i < 3; ++i) {
-            w.number(u.ellipsoid.azimuth[i] / units::kDeg);
-            w.number(u.ellipsoid.inclination[i] / units::kDeg);
+            v[n++] = u.ellipsoid.azimuth[i] / units::kDeg;
+            v[n++] = u.ellipsoid.inclination[i] / units::kDeg;
         }
+    w.numbers(v, n);
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> station_column_aliases() {

@@ -2,6 +2,7 @@
 
 #include "eou/error.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -146,8 +147,14 @@ char* format_number(char* p, double value, int digits) {
     // from d on. They go to p by fixed-size copies (the slack past the digits is overwritten
     // or not counted): no byte loops of variable length.
     char buf[48];
-    put_8_digits(buf, digits > 8 ? static_cast<std::uint32_t>(m / 100000000u) : 0u);
-    put_8_digits(buf + 8, static_cast<std::uint32_t>(m % 100000000u));
+    if (digits <= 8) {
+        put_8_digits(buf + 8, static_cast<std::uint32_t>(m));
+    } else {
+        const auto upper = static_cast<std::uint32_t>(m / 100000000u); // digits - 8 of them
+        if (digits <= 10) std::memcpy(buf + 6, kDigitPairs + 2 * upper, 2);
+        else put_8_digits(buf, upper);
+        put_8_digits(buf + 8, static_cast<std::uint32_t>(m - upper * std::uint64_t{100000000u}));
+    }
     const char* const d = buf + 16 - digits;
     int nd = digits;
     while (nd > 1 && d[nd - 1] == '0') --nd; // %g strips trailing zeros
@@ -431,6 +438,30 @@ void TableWriter::number(double v) {
         return raw_cell(nlohmann::json(r).dump(), false);
     }
     raw_cell(scratch_, false);
+}
+
+void TableWriter::numbers(const double* v, std::size_t n) {
+    if (format_ != Format::Csv || !pick_.empty()) {
+        for (std::size_t i = 0; i < n; ++i) number(v[i]);
+        return;
+    }
+    constexpr std::size_t kChunk = 16; // cells formatted into `cells`, then one append
+    char cells[kChunk * 64];
+    for (std::size_t i = 0; i < n;) {
+        char* p = cells;
+        for (const std::size_t stop = std::min(n, i + kChunk); i < stop; ++i) {
+            if (!std::isfinite(v[i])) { // written (or refused) by number(), in order
+                buf_.append(cells, static_cast<std::size_t>(p - cells));
+                p = cells;
+                number(v[i]);
+                continue;
+            }
+            if (field_ > 0) *p++ = ',';
+            p = format_number(p, v[i], options_.significant_digits);
+            ++field_;
+        }
+        buf_.append(cells, static_cast<std::size_t>(p - cells));
+    }
 }
 
 void TableWriter::integer(std::int64_t v) {

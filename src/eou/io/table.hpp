@@ -69,6 +69,9 @@ public:
 
     void begin_row();
     void number(double v);
+    // n number cells at once: the same bytes as n calls of number(), fewer appends (the hot
+    // path of long tables).
+    void numbers(const double* v, std::size_t n);
     void integer(std::int64_t v);
     void text(const std::string& s);
     void empty(); // an empty cell (JSON null)
