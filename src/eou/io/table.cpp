@@ -238,7 +238,10 @@ namespace {
 
 // RFC 4180: a field holding a comma, a double quote, CR or LF is quoted, quotes doubled.
 void append_csv(std::string& out, std::string_view s) {
-    if (s.find_first_of(",\"\n\r") == std::string_view::npos) {
+    // (A plain loop: find_first_of calls memchr once per character of s.)
+    bool plain = true;
+    for (const char ch : s) plain = plain && ch != ',' && ch != '"' && ch != '\n' && ch != '\r';
+    if (plain) {
         out.append(s);
         return;
     }
