@@ -880,7 +880,7 @@ void add_run_command(CLI::App& app, Context& ctx) {
                     "(e.g. 0.25deg) or of an 'eou ekf --result' JSON file (thesis 4.2.4)");
     cmd->add_option("--jobs,-j", o->jobs,
                     "Threads (default 0: two when there are two cores): one computes the next "
-                    "block of stations while another writes the rows of the last; 1 does both")
+                    "block of stations while both format the rows of the last ones; 1 does all")
         ->check(unsigned_in(0, kMaxJobs))
         ->capture_default_str();
     o->well.add(*cmd);
