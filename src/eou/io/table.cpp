@@ -73,6 +73,25 @@ constexpr double kPow10Signed[] = {
     1e9,   1e10,  1e11,  1e12,  1e13,  1e14,  1e15,  1e16,  1e17,  1e18,  1e19,  1e20,  1e21,
     1e22,  1e23,  1e24,  1e25,  1e26,  1e27,  1e28,  1e29,  1e30};
 
+// 10^i, i = 0 .. 16.
+constexpr std::uint64_t kPow10Int[] = {1ull,
+                                       10ull,
+                                       100ull,
+                                       1000ull,
+                                       10000ull,
+                                       100000ull,
+                                       1000000ull,
+                                       10000000ull,
+                                       100000000ull,
+                                       1000000000ull,
+                                       10000000000ull,
+                                       100000000000ull,
+                                       1000000000000ull,
+                                       10000000000000ull,
+                                       100000000000000ull,
+                                       1000000000000000ull,
+                                       10000000000000000ull};
+
 // "00" .. "99".
 constexpr char kDigitPairs[] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                                "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -88,7 +107,7 @@ inline void put_8_digits(char* d, std::uint32_t v) {
     std::memcpy(d + 6, kDigitPairs + 2 * (lo % 100), 2);
 }
 
-char* to_chars_general(char* p, double value, int digits) {
+[[gnu::noinline, gnu::cold]] char* to_chars_general(char* p, double value, int digits) {
     char* const end = p + 40;
     return std::to_chars(p, end, value, std::chars_format::general, digits).ptr;
 }
@@ -118,8 +137,7 @@ char* format_number(char* p, double value, int digits) {
     // floor(log10 a) is e or e + 1 with e = floor((b2 - 1) log10 2) (|b2| < 2000).
     int e = ((b2 - 1) * 78913) >> 18;
     if (e + 1 >= -kPowOffset && e + 1 <= kPowOffset && a >= kPow10Signed[e + 1 + kPowOffset]) ++e;
-    const auto lo = static_cast<unsigned long long>(kPow10[digits - 1]);
-    const auto hi = static_cast<unsigned long long>(kPow10[digits]);
+    const std::uint64_t lo = kPow10Int[digits - 1], hi = kPow10Int[digits];
     // Scaled values are below 1e16, so the integer part and fraction are exact.
     // Exact like printf: with |digits - 1 - e| <= 22 the scaling is one correctly rounded
     // multiplication or division (relative error below 1.2e-16; beyond, scale_pow10's chain
@@ -130,12 +148,12 @@ char* format_number(char* p, double value, int digits) {
     bool near_half = false;
     auto scaled = [&](int ex) {
         const double x = scale_pow10(a, digits - 1 - ex);
-        const auto t = static_cast<unsigned long long>(x);
+        const auto t = static_cast<std::int64_t>(x); // signed: one instruction each way
         const double frac = x - static_cast<double>(t);
         near_half = near_half || std::fabs(frac - 0.5) <= x * 1e-13;
-        return t + (frac >= 0.5 ? 1u : 0u);
+        return static_cast<std::uint64_t>(t) + (frac >= 0.5 ? 1u : 0u);
     };
-    unsigned long long m = scaled(e);
+    std::uint64_t m = scaled(e);
     for (int guard = 0; guard < 3 && (m < lo || m >= hi); ++guard) {
         e += m < lo ? -1 : 1; // a power of ten inexact in the table, or rounding carried
         m = scaled(e);
