@@ -248,3 +248,40 @@ TEST(SurveyCsv, RowErrorPolicies) {
     EXPECT_EQ(s.line, (std::vector<int>{2, 3, 6}));
     EXPECT_EQ(skipped, (std::vector<std::string>{"s.csv:4:1", "s.csv:5:4"}));
 }
+
+// Rows of every shape the reader meets: plain (read in place), with spaces, tabs, a '+', an
+// exponent, quotes, a quoted delimiter in a column not read, CRLF and trailing blanks (the
+// general path), and the errors of bad rows at the same line:col whichever path saw them first.
+TEST(SurveyCsv, PlainAndUnusualRowsReadTheSameValues) {
+    const std::string text = "md,inc,azi,note\r\n"
+                             "0,0,0,tie-on\r\n"
+                             " 10 ,\t1.5 , 20 ,x\r\n"
+                             "+20,2,2.1e1,\r\n"
+                             "\"30\",2.5,\"22\",\"a, b\"\r\n"
+                             "40,3,23,plain\r\n"
+                             "50 ,3.5,24 ,y \r\n";
+    std::istringstream in(text);
+    const auto r = io::read_survey_csv(in, "shapes.csv");
+    const double md[] = {0, 10, 20, 30, 40, 50}, inc[] = {0, 1.5, 2, 2.5, 3, 3.5},
+                 azi[] = {0, 20, 21, 22, 23, 24};
+    ASSERT_EQ(r.survey.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_DOUBLE_EQ(r.survey.md[i], md[i]) << i;
+        EXPECT_DOUBLE_EQ(r.survey.inc[i], inc[i] * kDeg) << i;
+        EXPECT_DOUBLE_EQ(r.survey.azi[i], azi[i] * kDeg) << i;
+        EXPECT_EQ(r.survey.line_of(i), static_cast<int>(i) + 2) << i;
+    }
+    // Bad rows: a number with text after it, an inclination out of range, MD not increasing,
+    // a missing field, an infinite value; each named at its line and column.
+    const std::string bad = "md,inc,azi\n0,0,0\n10,1x,2\n20,181,2\n0,1,2\n30,1\n40,inf,2\n";
+    std::istringstream bin(bad);
+    try {
+        io::read_survey_csv(bin, "bad.csv");
+        FAIL() << "no error";
+    } catch (const InputErrors& e) {
+        std::vector<std::string> where;
+        for (const auto& err : e.errors()) where.push_back(format_location(err.where()));
+        EXPECT_EQ(where, (std::vector<std::string>{"bad.csv:3:4", "bad.csv:4:4", "bad.csv:5:1",
+                                                   "bad.csv:6:1", "bad.csv:7:4"}));
+    }
+}

@@ -577,8 +577,53 @@ struct SurveyCsvReader::Impl {
         if (!errors.empty()) throw InputErrors(std::move(errors));
     }
 
+    // The usual row, read in place: the fields are plain numbers (spaces or tabs around them
+    // allowed) or, for columns not read, text without quotes, separated by the delimiter. False
+    // for anything else, which the general path of row() reads and words the errors of.
+    bool fast_fields(double& md, double& inc, double& azi, double& tvd, double& time) const {
+        if (blanks || idx_leg >= 0) return false;
+        const char* p = line.data();
+        const char* const end = p + line.size();
+        const auto n = static_cast<int>(col_names.size());
+        for (int k = 0; k < n; ++k) {
+            double* dst = k == idx_md     ? &md
+                          : k == idx_inc  ? &inc
+                          : k == idx_azi  ? &azi
+                          : k == idx_tvd  ? &tvd
+                          : k == idx_time ? &time
+                                          : nullptr;
+            if (!dst) { // a column not read: up to the next delimiter
+                while (p != end && *p != delim) {
+                    if (*p == '"') return false;
+                    ++p;
+                }
+            } else {
+                while (p != end && (*p == ' ' || *p == '\t')) ++p;
+                const char* q = parse_number_prefix(p, end, *dst);
+                if (!q || !std::isfinite(*dst)) return false;
+                while (q != end && csv_blank(*q)) ++q;
+                p = q;
+            }
+            if (k + 1 == n) return p == end;
+            if (p == end || *p != delim) return false;
+            ++p;
+        }
+        return false;
+    }
+
+    // A row's checks (inclination range, MD and time order) pass without a message to word.
+    bool fast_row_ok(double md, double inc, double time) const {
+        return inc >= 0 && inc <= 180 && (!have_last || md * md_factor > last_md) &&
+               (idx_time < 0 || !have_last || time >= last_time);
+    }
+
     // One data row (in `line`); appends it to `out` unless an error has been seen.
     bool row(Survey& out) {
+        {
+            double md, inc, azi, tvd = 0, time = 0;
+            if (fast_fields(md, inc, azi, tvd, time) && fast_row_ok(md, inc, time))
+                return deliver(out, md * md_factor, inc, azi, tvd, time, std::string());
+        }
         if (blanks) split_blanks(line, fields);
         else split_fields(line, delim, fields);
         if (fields.size() != col_names.size()) {
@@ -629,6 +674,12 @@ struct SurveyCsvReader::Impl {
             error(lineno, column_of(idx_time), "time_s", "time_s = " + text_of(idx_time) + " is earlier than the previous station's; elapsed time must not decrease");
             return false;
         }
+        return deliver(out, md, inc, azi, tvd, time, std::move(leg));
+    }
+
+    // A checked row (md in metres): counted, and appended unless an error has been seen.
+    bool deliver(Survey& out, double md, double inc, double azi, double tvd, double time,
+                 std::string leg) {
         if (have_last && course_sample.size() < 1000) course_sample.push_back(md - last_md);
         have_last = true;
         last_md = md;
