@@ -730,10 +730,12 @@ int execute(const RunOptions& o, Context& ctx) {
     };
     // One block's rows: checked, judged and written in order (on the pipeline's worker when
     // there is one).
-    auto write_block = [&](const WellRun::Block& b, std::size_t first, std::size_t last,
+    auto write_block = [&](WellRun::Block& b, std::size_t first, std::size_t last,
                            io::TableWriter& rw) {
         for (std::size_t i = first; i < last; ++i) {
-            const StationRow& r = b.rows[i];
+            StationRow& r = b.rows[i];
+            // (a split run whose second thread the system refused comes here on one)
+            if (!rs.derive_rows) r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid);
             const std::uint8_t vf = r.validity;
             check_strict(r);
             fill_terms(b, r, cur_terms);
