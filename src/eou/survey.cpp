@@ -47,7 +47,9 @@ double wrap_pi(double x) {
 
 double wrap_two_pi(double x) {
     const double two_pi = 2.0 * units::kPi;
-    double r = x - two_pi * std::floor(x / two_pi);
+    const double turns = x / two_pi;
+    if (x >= 0 && turns < 1.0) return x; // the usual case, as below with floor() = 0
+    double r = x - two_pi * std::floor(turns);
     return r >= two_pi ? 0.0 : r;
 }
 
