@@ -76,11 +76,15 @@ std::size_t LineReader::fill(char *dst, std::size_t n) {
     return got > 0 ? static_cast<std::size_t>(got) : 0;
 }
 
+InputError line_too_long(const std::string &name, std::int64_t line, std::size_t cap) {
+    return InputError({name, location_line(line), 1, {}},
+                      "line is longer than " + std::to_string(cap) +
+                          " bytes; expected a text file with one record per line");
+}
+
 namespace {
 [[noreturn]] void too_long(const std::string &name, std::int64_t line, std::size_t cap) {
-    throw InputError({name, location_line(line), 1, {}},
-                     "line is longer than " + std::to_string(cap) +
-                         " bytes; expected a text file with one record per line");
+    throw line_too_long(name, line, cap);
 }
 } // namespace
 
@@ -138,6 +142,23 @@ bool LineReader::next(std::string_view &line) {
         static_cast<unsigned char>(line[1]) == 0xBB && static_cast<unsigned char>(line[2]) == 0xBF)
         line.remove_prefix(3);
     return true;
+}
+
+std::size_t LineReader::read_raw(char *dst, std::size_t n) {
+    if (pos_ < end_) {
+        const std::size_t k = std::min(n, end_ - pos_);
+        std::memcpy(dst, buf_.get() + pos_, k);
+        pos_ += k;
+        scan_ = std::max(scan_, pos_);
+        return k;
+    }
+    if (eof_ || n == 0)
+        return 0;
+    const std::size_t got = fill(dst, n);
+    total_read_ += got;
+    if (got == 0)
+        eof_ = true;
+    return got;
 }
 
 bool LineReader::has_line() const {
@@ -211,11 +232,54 @@ std::string field_text(std::string_view f) {
     return std::string(trim_view(out));
 }
 
+namespace {
+
+// Powers of ten a double holds exactly.
+constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// The plain decimal a logger writes ("-0.012345678": an optional '-', digits, optionally '.' and
+// more digits, at most 19 digits, no exponent) when its digits as an integer m are at most 2^53:
+// then m and 10^k are exact doubles and the one division m / 10^k is the correctly rounded
+// value, the same double fast_float returns. nullptr for anything else (the caller falls back).
+inline const char *parse_plain_decimal(const char *p, const char *last, double &v) {
+    const bool neg = p != last && *p == '-';
+    const char *d = neg ? p + 1 : p;
+    const char *const digits = d;
+    std::uint64_t m = 0; // wraps past 19 digits; such numbers are refused below
+    while (d != last && static_cast<unsigned char>(*d - '0') < 10)
+        m = m * 10 + static_cast<unsigned>(*d++ - '0');
+    const auto int_digits = d - digits;
+    if (int_digits == 0)
+        return nullptr;
+    std::ptrdiff_t frac = 0;
+    if (d != last && *d == '.') {
+        const char *const f0 = ++d;
+        while (d != last && static_cast<unsigned char>(*d - '0') < 10)
+            m = m * 10 + static_cast<unsigned>(*d++ - '0');
+        frac = d - f0;
+        if (frac == 0)
+            return nullptr;
+    }
+    if (int_digits + frac > 19 || m > (std::uint64_t{1} << 53))
+        return nullptr;
+    if (d != last && (*d == 'e' || *d == 'E' || *d == '.'))
+        return nullptr;
+    const double x = static_cast<double>(m) / kExactPow10[frac];
+    v = neg ? -x : x;
+    return d;
+}
+
+} // namespace
+
 const char *parse_number_prefix(const char *first, const char *last, double &v) {
     if (first != last && *first == '+')
         ++first;
     if (first == last)
         return nullptr;
+    if (const char *end = parse_plain_decimal(first, last, v))
+        return end;
     double x;
     const auto r = fast_float::from_chars(first, last, x);
     if (r.ec != std::errc())

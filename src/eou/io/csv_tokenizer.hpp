@@ -60,9 +60,14 @@ public:
     std::int64_t line_number() const { return line_no_; }
     // True when the underlying stream or file reported a read error.
     bool bad() const { return bad_; }
+    // Raw bytes after the last line returned (the buffered ones first, then from the input), for
+    // a reader that splits the rest into lines itself: up to n bytes at dst, 0 at the end. Lines
+    // that next() returns afterwards start after them; line_number() does not count them.
+    std::size_t read_raw(char *dst, std::size_t n);
     // Bytes of the input consumed so far (for progress).
     std::uint64_t bytes_read() const { return total_read_; }
     const std::string &name() const { return name_; }
+    std::size_t max_line() const { return max_line_; }
 
 private:
     LineReader(std::string name, std::size_t max_line);
@@ -79,6 +84,9 @@ private:
     std::int64_t line_no_ = 0;
     bool eof_ = false, bad_ = false;
 };
+
+// The error for a line longer than `cap` bytes (at name:line:1), as LineReader::next throws it.
+InputError line_too_long(const std::string &name, std::int64_t line, std::size_t cap);
 
 // A line number for SourceLocation (which holds an int): clamped, never wrapped.
 int location_line(std::int64_t line);

@@ -14,6 +14,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <cstring>
@@ -181,15 +182,36 @@ std::size_t expected_rows(std::uint64_t size, std::uint64_t consumed, std::uint6
     return rows + static_cast<std::size_t>(more * 1.1) + 1024;
 }
 
-inline void push(std::vector<double> &v, double x) {
-    if (v.size() == v.capacity())
-        v.reserve(v.capacity() < 1024 ? 4096 : v.capacity() + v.capacity() / 4);
-    v.push_back(x);
+// Appends `src` to `dst`, growing by a quarter when full (not doubling: see expected_rows).
+void append(std::vector<double> &dst, const std::vector<double> &src) {
+    if (dst.capacity() - dst.size() < src.size())
+        dst.reserve(std::max({dst.size() + src.size(), dst.capacity() + dst.capacity() / 4,
+                              std::size_t{4096}}));
+    dst.insert(dst.end(), src.begin(), src.end());
 }
+
+// Line of each data row, kept as the rows where the line is not the previous row's + 1 (the first
+// row, and each row after a comment, blank or skipped line): one entry for a plain log instead of
+// an int per row.
+class RowLines {
+public:
+    void add(std::size_t row, std::int64_t line) { jumps_.emplace_back(row, line); }
+    std::int64_t line_of(std::size_t row) const {
+        auto it = std::upper_bound(jumps_.begin(), jumps_.end(), row,
+                                   [](std::size_t r, const auto &j) { return r < j.first; });
+        if (it == jumps_.begin())
+            return 0;
+        --it;
+        return it->second + static_cast<std::int64_t>(row - it->first);
+    }
+
+private:
+    std::vector<std::pair<std::size_t, std::int64_t>> jumps_;
+};
 
 // Time-step checks and the sample rate (shared by the CSV and binary paths).
 void finish_timing(SensorLog &log, const std::optional<TimeColumn> &time_col,
-                   const std::vector<double> &time, const std::vector<int> &time_line,
+                   const std::vector<double> &time, const RowLines &time_line,
                    std::int64_t header_line_64, const SensorLogOptions &opt,
                    std::vector<InputError> &errors) {
     const std::string &path = log.path;
@@ -198,13 +220,14 @@ void finish_timing(SensorLog &log, const std::optional<TimeColumn> &time_col,
         if (errors.size() < kMaxErrors)
             errors.emplace_back(std::move(where), std::move(msg));
     };
+    auto line_of = [&](std::size_t row) { return location_line(time_line.line_of(row)); };
     if (time_col) {
         // Steps are recomputed where needed (time[i + 1] - time[i], the same value each time)
         // rather than stored: one array of the log's length fewer.
         for (std::size_t i = 1; i < time.size(); ++i) {
             const double d = time[i] - time[i - 1];
             if (!(d > 0)) {
-                add_error({path, time_line[i], 0, time_col->name},
+                add_error({path, line_of(i), 0, time_col->name},
                           "column '" + time_col->name + "': time " + fmt(time[i]) +
                               " s is not after the previous row's " + fmt(time[i - 1]) +
                               " s; time must increase strictly");
@@ -239,7 +262,7 @@ void finish_timing(SensorLog &log, const std::optional<TimeColumn> &time_col,
             const double d = time[i + 1] - time[i];
             if (std::abs(d - nominal) > opt.gap_tolerance * nominal) {
                 add_error(
-                    {path, time_line[i + 1], 0, time_col->name},
+                    {path, line_of(i + 1), 0, time_col->name},
                     "column '" + time_col->name + "': step " + fmt(d) +
                         " from the previous row; expected " + fmt(nominal) +
                         (d > nominal ? " (a gap: samples missing)" : " (samples too close)") +
@@ -263,6 +286,193 @@ void finish_timing(SensorLog &log, const std::optional<TimeColumn> &time_col,
         for (LogColumn &c : log.columns)
             if (c.values.capacity() == c.values.size())
                 c.values.reserve(c.values.size() + 1);
+}
+
+// ---- data rows -------------------------------------------------------------------------------
+//
+// The rows after the header are read in rounds of large blocks: each round is cut at line ends
+// into pieces, the pieces are parsed (on the caller's executor, possibly concurrently) into
+// arrays of their own, and the arrays are appended in file order. What a piece finds wrong is
+// kept as events with piece-relative line numbers and replayed in order afterwards, so values,
+// errors and their file:line:col are the same for any number of pieces. Memory: the log's
+// values plus one round (pieces x block_bytes of text and their values).
+
+// How a data row is read: field k of the row goes to slot[k] (a data column, n_data for the
+// time column, -1 for a field not used); a row needs `need` fields.
+struct RowFormat {
+    char delim = ',';
+    std::size_t need = 0;
+    std::size_t header_fields = 0;
+    std::size_t n_data = 0;
+    std::vector<std::ptrdiff_t> slot;
+    std::vector<std::size_t> data_index;
+    const std::vector<LogColumn> *columns = nullptr;
+    const TimeColumn *time = nullptr; // nullptr: no time column
+    std::size_t time_index = 0;
+    std::size_t max_line = kMaxLineBytes;
+};
+
+// What a piece found, in file order: an error; a point where the sequential reader stops once
+// kMaxErrors errors are known (after each row read by the general path); a line over the length
+// cap, which ends the reading (as LineReader::next throws it, discarding the errors before).
+struct PieceEvent {
+    enum Kind { Error, StopCheck, TooLong } kind = Error;
+    std::int64_t line = 0; // 1-based within the piece
+    int column = 0;
+    std::string field, message;
+};
+
+struct Piece {
+    std::vector<std::vector<double>> values; // per data column
+    std::vector<double> time;                // seconds
+    // (row, line) within the piece where a row's line is not the previous row's + 1.
+    std::vector<std::pair<std::size_t, std::int64_t>> line_jumps;
+    std::int64_t lines = 0;
+    std::size_t rows = 0;
+    std::size_t errors = 0;
+    std::vector<PieceEvent> events;
+};
+
+// The usual row at p, parsed in place: fields 0 .. need-1 are plain numbers (spaces and tabs
+// before them, blanks after them allowed) separated by the delimiter, the last one followed by
+// the line end or a delimiter (fields after `need` are not read). Returns the start of the next
+// line, or nullptr for anything else (the general path then reads the line and words the errors).
+inline const char *fast_row(const RowFormat &F, const char *p, const char *const end,
+                            double *row) {
+    const char *const start = p;
+    for (std::size_t k = 0; k < F.need; ++k) {
+        const std::ptrdiff_t s = F.slot[k];
+        if (s < 0) {
+            while (p != end && *p != F.delim) {
+                if (*p == '"' || *p == '\n')
+                    return nullptr;
+                ++p;
+            }
+            if (p == end)
+                return nullptr; // `need` counts this field and at least one after it
+            ++p;
+            continue;
+        }
+        while (p != end && (*p == ' ' || *p == '\t'))
+            ++p;
+        double v;
+        const char *q = parse_number_prefix(p, end, v);
+        if (!q || !std::isfinite(v))
+            return nullptr;
+        while (q != end && *q != '\n' && csv_blank(*q))
+            ++q;
+        row[s] = v;
+        if (k + 1 < F.need) {
+            if (q == end || *q != F.delim)
+                return nullptr;
+            p = q + 1;
+            continue;
+        }
+        if (q != end && *q != '\n') {
+            if (*q != F.delim)
+                return nullptr;
+            q = static_cast<const char *>(std::memchr(q, '\n', static_cast<std::size_t>(end - q)));
+            if (!q)
+                q = end;
+        }
+        if (static_cast<std::size_t>(q - start) > F.max_line)
+            return nullptr; // the general path reports it
+        return q == end ? end : q + 1;
+    }
+    return nullptr; // need >= 1
+}
+
+void record_row(Piece &out, std::int64_t line, std::int64_t &last_line) {
+    if (line != last_line + 1)
+        out.line_jumps.emplace_back(out.rows, line);
+    last_line = line;
+    ++out.rows;
+}
+
+// Parses the lines of [p, end) (whole lines; the last may lack its '\n' at the end of the file).
+void parse_piece(const RowFormat &F, const char *p, const char *const end, Piece &out) {
+    out.values.resize(F.n_data);
+    for (auto &v : out.values)
+        v.clear();
+    out.time.clear();
+    out.line_jumps.clear();
+    out.events.clear();
+    out.lines = 0;
+    out.rows = 0;
+    out.errors = 0;
+    std::vector<double> row(F.n_data + 1);
+    std::vector<Field> fields;
+    std::int64_t line = 0, last_line = -1;
+    auto error = [&](int column, std::string field, std::string message) {
+        ++out.errors;
+        if (out.errors <= kMaxErrors) // more cannot be reported (the reader keeps kMaxErrors)
+            out.events.push_back(
+                {PieceEvent::Error, line, column, std::move(field), std::move(message)});
+    };
+    while (p < end) {
+        ++line;
+        if (const char *next = fast_row(F, p, end, row.data())) {
+            if (F.time)
+                out.time.push_back(row[F.n_data] * F.time->to_s);
+            for (std::size_t c = 0; c < F.n_data; ++c)
+                out.values[c].push_back(row[c]);
+            record_row(out, line, last_line);
+            p = next;
+            continue;
+        }
+        // The general path: the line as LineReader::next returns it, then the checks of every
+        // field with their messages.
+        const auto *nl =
+            static_cast<const char *>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        std::string_view text(p, static_cast<std::size_t>((nl ? nl : end) - p));
+        p = nl ? nl + 1 : end;
+        if (!text.empty() && text.back() == '\r')
+            text.remove_suffix(1);
+        if (text.size() > F.max_line) {
+            out.events.push_back({PieceEvent::TooLong, line, 1, {}, {}});
+            break;
+        }
+        std::size_t k = 0;
+        while (k < text.size() && (text[k] == ' ' || text[k] == '\t'))
+            ++k;
+        if (k == text.size() || text[k] == '#' || text[k] == '\r')
+            continue;
+        split_fields(text, F.delim, fields);
+        if (fields.size() < F.need) {
+            error(0, {},
+                  "expected " + std::to_string(F.header_fields) + " fields, found " +
+                      std::to_string(fields.size()));
+            continue;
+        }
+        if (F.time) {
+            double t;
+            const Field f = unquote(fields[F.time_index]);
+            if (!parse_double(f.text, t))
+                error(f.column, F.time->name,
+                      "column '" + F.time->name + "': cannot parse \"" + std::string(f.text) +
+                          "\" as a finite number");
+            else
+                out.time.push_back(t * F.time->to_s);
+        }
+        for (std::size_t c = 0; c < F.n_data; ++c) {
+            const Field f = unquote(fields[F.data_index[c]]);
+            double v;
+            const std::string &name = (*F.columns)[c].name;
+            if (!parse_double(f.text, v)) {
+                error(f.column, name,
+                      "column '" + name + "': cannot parse \"" + std::string(f.text) +
+                          "\" as a finite number");
+                v = 0;
+            }
+            out.values[c].push_back(v);
+        }
+        record_row(out, line, last_line);
+        if (out.events.empty() || out.events.back().kind != PieceEvent::StopCheck)
+            out.events.push_back({PieceEvent::StopCheck, line, 0, {}, {}});
+        if (out.errors >= kMaxErrors)
+            break; // the reader stops here at the latest
+    }
+    out.lines = line;
 }
 
 SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
@@ -292,144 +502,135 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
         throw InputError({path, 0, 0, {}}, "no header row (expected e.g. 'time_s,gz_dps')");
     const LogLayout L = layout_of(header, header_col, path, header_line, opt, log);
     const auto &time_col = L.time_col;
-    const std::size_t time_index = L.time_index;
-    const std::vector<std::size_t> &data_index = L.data_index;
+
+    RowFormat F;
+    F.delim = delim;
+    F.header_fields = header.size();
+    F.n_data = L.data_index.size();
+    F.data_index = L.data_index;
+    F.columns = &log.columns;
+    F.time = time_col ? &*time_col : nullptr;
+    F.time_index = L.time_index;
+    F.max_line = in.max_line();
+    F.need = std::max(time_col ? L.time_index : 0,
+                      *std::max_element(L.data_index.begin(), L.data_index.end())) +
+             1;
+    F.slot.assign(F.need, -1);
+    for (std::size_t c = 0; c < F.n_data; ++c)
+        F.slot[L.data_index[c]] = static_cast<std::ptrdiff_t>(c);
+    if (time_col)
+        F.slot[L.time_index] = static_cast<std::ptrdiff_t>(F.n_data);
 
     std::vector<InputError> errors;
-    std::vector<double> time;
-    std::vector<int> time_line; // for messages (SourceLocation lines are int)
-    const std::size_t need = std::max(time_col ? time_index : 0,
-                                      *std::max_element(data_index.begin(), data_index.end())) +
-                             1;
     auto add_error = [&](SourceLocation where, std::string msg) {
         if (errors.size() < kMaxErrors)
             errors.emplace_back(std::move(where), std::move(msg));
     };
-    // The usual row, parsed in place: fields 0 .. need-1 are plain numbers (blanks around them
-    // allowed) separated by the delimiter; the number's end is found by parsing it. slot[k]:
-    // data column of field k, n_data for the time column, -1 for a field that is skipped.
-    const std::size_t n_data = data_index.size();
-    std::vector<std::ptrdiff_t> slot(need, -1);
-    for (std::size_t c = 0; c < n_data; ++c)
-        slot[data_index[c]] = static_cast<std::ptrdiff_t>(c);
-    if (time_col)
-        slot[time_index] = static_cast<std::ptrdiff_t>(n_data);
-    std::vector<double> row_values(n_data + 1);
-    auto fast_row = [&](std::string_view text) {
-        const char *p = text.data();
-        const char *const end = p + text.size();
-        for (std::size_t k = 0; k < need; ++k) {
-            const bool last = k + 1 == need;
-            if (slot[k] < 0) {
-                while (p != end && *p != delim) {
-                    if (*p == '"')
-                        return false;
-                    ++p;
-                }
-                if (p == end)
-                    return false; // `need` counts this field and at least one after it
-                ++p;
+    std::vector<double> time;
+    RowLines row_lines;
+    const std::size_t n_pieces = std::max(1u, opt.parallelism);
+    const ForEach &for_each = opt.for_each ? opt.for_each : ForEach(for_each_in_order);
+    std::vector<Piece> pieces(n_pieces);
+    std::vector<std::size_t> cut(n_pieces + 1);
+    std::unique_ptr<char[]> buf;
+    std::size_t cap = 0, have = 0;
+    bool eof = false, reserved = size == 0, stop = false;
+    std::int64_t base_line = header_line; // lines before the round
+    while (!stop) {
+        const std::size_t round = n_pieces * std::max<std::size_t>(opt.block_bytes, 1);
+        const std::size_t want = have + round;
+        if (cap < want) { // first round (with room for the usual carry), or a very long line
+            const std::size_t grown_cap = std::max(want + (round >> 4), cap + cap / 2);
+            std::unique_ptr<char[]> grown(new char[grown_cap]);
+            if (have)
+                std::memcpy(grown.get(), buf.get(), have);
+            buf = std::move(grown);
+            cap = grown_cap;
+        }
+        while (have < want && !eof) {
+            const std::size_t got = in.read_raw(buf.get() + have, want - have);
+            eof = got == 0;
+            have += got;
+        }
+        if (have == 0)
+            break;
+        // Whole lines only (all of it at the end of the input).
+        std::size_t usable = have;
+        if (!eof) {
+            const auto *nl = static_cast<const char *>(::memrchr(buf.get(), '\n', have));
+            if (!nl) { // one line longer than a round: read on, up to the cap
+                if (have > F.max_line + 1)
+                    throw line_too_long(path, base_line + 1, F.max_line);
                 continue;
             }
-            while (p != end && (*p == ' ' || *p == '\t'))
-                ++p;
-            double v;
-            const char *q = parse_number_prefix(p, end, v);
-            if (!q || !std::isfinite(v))
-                return false;
-            while (q != end && csv_blank(*q))
-                ++q;
-            if (q != end && *q != delim)
-                return false;
-            if (!last) {
-                if (q == end)
-                    return false;
-                ++q;
-            }
-            row_values[static_cast<std::size_t>(slot[k])] = v;
-            p = q;
+            usable = static_cast<std::size_t>(nl - buf.get()) + 1;
         }
-        return true;
-    };
-    const std::uint64_t header_bytes = in.bytes_read();
-    std::uint64_t row_bytes = 0;
-    constexpr std::size_t kSampleRows = 4096;
-    bool reserved = size == 0;
-    while (in.next(line)) {
-        std::size_t k = 0;
-        while (k < line.size() && (line[k] == ' ' || line[k] == '\t'))
-            ++k;
-        if (k == line.size() || line[k] == '#' || line[k] == '\r')
-            continue;
-        if (!reserved) {
-            row_bytes += line.size() + 1;
-            if (static_cast<std::size_t>(log.rows) == kSampleRows) {
-                reserved = true;
-                const std::size_t rows =
-                    expected_rows(size, header_bytes + row_bytes, row_bytes, kSampleRows);
-                for (LogColumn &c : log.columns)
-                    c.values.reserve(rows);
-                if (time_col) {
-                    time.reserve(rows);
-                    time_line.reserve(rows);
+        cut[0] = 0;
+        for (std::size_t k = 1; k < n_pieces; ++k) {
+            const std::size_t from = std::max(cut[k - 1], usable / n_pieces * k);
+            const auto *nl = from < usable ? static_cast<const char *>(std::memchr(
+                                                 buf.get() + from, '\n', usable - from))
+                                           : nullptr;
+            cut[k] = nl ? static_cast<std::size_t>(nl - buf.get()) + 1 : usable;
+        }
+        cut[n_pieces] = usable;
+        const char *const text = buf.get();
+        for_each(n_pieces, [&](std::size_t k) {
+            parse_piece(F, text + cut[k], text + cut[k + 1], pieces[k]);
+        });
+        for (std::size_t k = 0; k < n_pieces && !stop; ++k) {
+            const Piece &P = pieces[k];
+            for (const PieceEvent &ev : P.events) {
+                if (ev.kind == PieceEvent::Error) {
+                    add_error({path, location_line(base_line + ev.line), ev.column, ev.field},
+                              ev.message);
+                } else if (ev.kind == PieceEvent::StopCheck) {
+                    if (errors.size() >= kMaxErrors) {
+                        stop = true;
+                        break;
+                    }
+                } else {
+                    throw line_too_long(path, base_line + ev.line, F.max_line);
                 }
             }
-        }
-        const std::int64_t line_no = in.line_number();
-        if (fast_row(line)) {
-            if (time_col) {
-                push(time, row_values[n_data] * time_col->to_s);
-                time_line.push_back(location_line(line_no));
+            if (stop)
+                break;
+            if (!reserved && P.rows > 0) {
+                // Rows expected in the file from the first piece's average (see expected_rows).
+                reserved = true;
+                const std::size_t rows =
+                    static_cast<std::size_t>(log.rows) +
+                    expected_rows(size, in.bytes_read() - (have - cut[k + 1]),
+                                  cut[k + 1] - cut[k], P.rows);
+                for (LogColumn &c : log.columns)
+                    c.values.reserve(rows);
+                if (time_col)
+                    time.reserve(rows);
             }
-            for (std::size_t c = 0; c < n_data; ++c)
-                push(log.columns[c].values, row_values[c]);
-            ++log.rows;
-            continue;
+            for (const auto &[r, l] : P.line_jumps)
+                row_lines.add(static_cast<std::size_t>(log.rows) + r, base_line + l);
+            for (std::size_t c = 0; c < F.n_data; ++c)
+                append(log.columns[c].values, P.values[c]);
+            if (time_col)
+                append(time, P.time);
+            log.rows += static_cast<std::int64_t>(P.rows);
+            base_line += P.lines;
         }
-        // Anything unusual (quotes, blanks other than space and tab, a bad or missing number):
-        // the general path below, which also words the errors.
-        split_fields(line, delim, fields);
-        if (fields.size() < need) {
-            add_error({path, location_line(line_no), 0, {}},
-                      "expected " + std::to_string(header.size()) + " fields, found " +
-                          std::to_string(fields.size()));
-            continue;
+        if (!stop) {
+            std::memmove(buf.get(), buf.get() + usable, have - usable);
+            have -= usable;
+            if (eof && have == 0)
+                break;
         }
-        if (time_col) {
-            double t;
-            const Field f = unquote(fields[time_index]);
-            if (!parse_double(f.text, t)) {
-                add_error({path, location_line(line_no), f.column, time_col->name},
-                          "column '" + time_col->name + "': cannot parse \"" + std::string(f.text) +
-                              "\" as a finite number");
-            } else {
-                push(time, t * time_col->to_s);
-                time_line.push_back(location_line(line_no));
-            }
-        }
-        for (std::size_t c = 0; c < n_data; ++c) {
-            const Field f = unquote(fields[data_index[c]]);
-            double v;
-            if (!parse_double(f.text, v)) {
-                add_error({path, location_line(line_no), f.column, log.columns[c].name},
-                          "column '" + log.columns[c].name + "': cannot parse \"" +
-                              std::string(f.text) + "\" as a finite number");
-                v = 0;
-            }
-            push(log.columns[c].values, v);
-        }
-        ++log.rows;
-        if (errors.size() >= kMaxErrors)
-            break;
     }
     if (in.bad())
-        add_error({path, location_line(in.line_number()), 0, {}}, "read error");
+        add_error({path, location_line(base_line), 0, {}}, "read error");
     if (!errors.empty())
         throw InputErrors(std::move(errors));
     if (log.rows < 2)
         throw InputError({path, 0, 0, {}},
                          "the log has " + std::to_string(log.rows) + " data rows; need at least 2");
-    finish_timing(log, time_col, time, time_line, header_line, opt, errors);
+    finish_timing(log, time_col, time, row_lines, header_line, opt, errors);
     return log;
 }
 

@@ -8,6 +8,8 @@
 // Values stay in the column's unit; `to_si` converts to rad/s, rad, m/s2 or m/s.
 #pragma once
 
+#include "eou/for_each.hpp"
+
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -66,6 +68,12 @@ struct SensorLogOptions {
     double gap_tolerance = 0.5;
     // Reserve one extra slot per column so the data can be integrated in place.
     bool reserve_extra = true;
+    // The CSV rows are parsed in blocks of about `block_bytes` (cut at line ends), `parallelism`
+    // blocks at a time through `for_each` (empty: in order on the calling thread); the values and
+    // the errors are the same for any executor, parallelism and block size.
+    ForEach for_each;
+    unsigned parallelism = 1;
+    std::size_t block_bytes = std::size_t{4} << 20;
 };
 
 // Reads and validates the whole log. Throws InputErrors (up to 20, with file:line:col) for bad
