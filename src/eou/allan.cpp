@@ -805,34 +805,68 @@ std::vector<Row> analyse(std::span<const double> phase, double tau0, Estimator e
                          double confidence, const ForEach &for_each, unsigned parallelism) {
     std::vector<Row> rows;
     const auto n = static_cast<std::int64_t>(phase.size());
-    const std::vector<Point> points = deviations(phase, tau0, e, factors);
+    // The factors with at least one term (those deviations() reports), in order.
+    std::vector<std::int64_t> used;
+    for (std::int64_t m : factors)
+        if (m >= 1 && term_count(e, n, m) >= 1)
+            used.push_back(m);
+    // Work split into groups of factors of about equal cost (largest first to the least loaded
+    // group): the sums of the deviations (each factor's sum is accumulated in the same order
+    // whatever group it is in, so the values do not depend on the split) and the fused noise
+    // identification; every group is one task of `for_each`, all of them run together.
+    auto split = [&](auto cost) {
+        const std::size_t groups = std::clamp<std::size_t>(parallelism, 1, used.size());
+        std::vector<std::vector<std::size_t>> members(groups);
+        std::vector<double> load(groups, 0.0);
+        std::vector<std::size_t> order(used.size());
+        for (std::size_t k = 0; k < order.size(); ++k)
+            order[k] = k;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+        for (std::size_t k : order) {
+            const auto g = static_cast<std::size_t>(
+                std::min_element(load.begin(), load.end()) - load.begin());
+            members[g].push_back(k);
+            load[g] += cost(k);
+        }
+        for (auto &g : members)
+            std::sort(g.begin(), g.end());
+        return members;
+    };
+    std::vector<std::vector<std::size_t>> sum_groups, noise_groups;
+    if (!used.empty()) {
+        sum_groups = split([&](std::size_t k) {
+            const double m = static_cast<double>(used[k]);
+            return e == Estimator::Adev ? static_cast<double>(n) / m : static_cast<double>(n) - m;
+        });
+        if (!alpha_override)
+            noise_groups = split([&](std::size_t k) {
+                return static_cast<double>(n) / static_cast<double>(used[k]);
+            });
+    }
+    std::vector<Point> points(used.size());
+    std::vector<std::optional<int>> identified(used.size());
+    for_each(sum_groups.size() + noise_groups.size(), [&](std::size_t task) {
+        const bool sums = task < sum_groups.size();
+        const auto &members = sums ? sum_groups[task] : noise_groups[task - sum_groups.size()];
+        std::vector<std::int64_t> ms;
+        for (std::size_t k : members)
+            ms.push_back(used[k]);
+        if (sums) {
+            const auto pts = deviations(phase, tau0, e, ms);
+            for (std::size_t i = 0; i < members.size(); ++i)
+                points[members[i]] = pts[i];
+        } else {
+            const auto alphas = identify_noise_all(phase, ms);
+            for (std::size_t i = 0; i < members.size(); ++i)
+                identified[members[i]] = alphas[i];
+        }
+    });
     for (const Point &p : points)
         if (!std::isfinite(p.deviation))
             throw NumericError("the deviation at tau = " + io::number_text(p.tau, 6) +
                                " s is not finite: the samples (or their sums over tau) exceed "
                                "the range of a double; scale the log down");
-    std::vector<std::optional<int>> identified(points.size());
-    if (!alpha_override && !points.empty()) {
-        // Factors split into `parallelism` groups of about equal work (N/m points each, largest
-        // first to the least loaded group); each group is one fused identify_noise_all().
-        const std::size_t groups = std::clamp<std::size_t>(parallelism, 1, points.size());
-        std::vector<std::vector<std::size_t>> members(groups);
-        std::vector<double> load(groups, 0.0);
-        for (std::size_t k = 0; k < points.size(); ++k) { // factors ascend: work descends
-            const auto g = static_cast<std::size_t>(
-                std::min_element(load.begin(), load.end()) - load.begin());
-            members[g].push_back(k);
-            load[g] += static_cast<double>(n) / static_cast<double>(points[k].m);
-        }
-        for_each(groups, [&](std::size_t g) {
-            std::vector<std::int64_t> ms;
-            for (std::size_t k : members[g])
-                ms.push_back(points[k].m);
-            const auto alphas = identify_noise_all(phase, ms);
-            for (std::size_t i = 0; i < members[g].size(); ++i)
-                identified[members[g][i]] = alphas[i];
-        });
-    }
     std::optional<int> last_alpha;
     for (std::size_t k = 0; k < points.size(); ++k) {
         const Point &p = points[k];
