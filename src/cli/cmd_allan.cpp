@@ -20,6 +20,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace eou::cli {
@@ -32,6 +33,11 @@ constexpr std::int64_t kMaxJobs = 256;
 constexpr RealRange kRateRange{1e-6, 1e9, "Hz"};
 constexpr RealRange kScaleRange{-1e12, 1e12};
 
+// --jobs default: every core (the result is the same for any --jobs).
+std::int64_t default_jobs() {
+    return std::clamp<std::int64_t>(std::thread::hardware_concurrency(), 1, kMaxJobs);
+}
+
 struct AllanOptions {
     std::string input, output = "-", format = "csv", type = "oadev", taus = "octave";
     std::vector<std::string> columns;
@@ -42,7 +48,7 @@ struct AllanOptions {
     std::string datasheet, plot, name, vendor;
     std::string dtype;           // binary input: f32, f64, i16, i32
     std::optional<double> scale; // binary input: value = raw * scale
-    std::int64_t jobs = 1;
+    std::int64_t jobs = default_jobs();
 };
 
 std::string num(double v, int digits = 5) { return io::number_text(v, digits); }
@@ -339,6 +345,13 @@ int execute(const AllanOptions &o, Context &ctx) {
         io::SensorLogOptions lo;
         lo.columns = o.columns;
         lo.rate_hz = o.rate;
+        const auto jobs = static_cast<unsigned>(o.jobs);
+        if (jobs > 1) {
+            lo.for_each = [jobs](std::size_t n, const std::function<void(std::size_t)> &work) {
+                parallel_for(n, jobs, work);
+            };
+            lo.parallelism = jobs;
+        }
         log = io::read_sensor_log(o.input, lo);
     }
     if (!o.rate && !range_problem(log.rate_hz, kRateRange).empty())
@@ -543,7 +556,9 @@ void add_allan_command(CLI::App &app, Context &ctx) {
                     "Binary input: multiply every raw sample by this (e.g. LSB to deg/s); "
                     "default 1");
     cmd->add_option("--jobs,-j", o->jobs,
-                    "Threads: columns in parallel, or the taus of one column; default 1")
+                    "Threads: CSV reading in blocks, then columns in parallel, or the taus of "
+                    "one column; default: the machine's cores (the output is the same for any "
+                    "number)")
         ->capture_default_str();
     cmd->callback([o, &ctx] { ctx.action = [o, &ctx] { return execute(*o, ctx); }; });
 }
