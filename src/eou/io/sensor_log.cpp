@@ -537,10 +537,12 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
     bool eof = false, reserved = size == 0, stop = false;
     std::int64_t base_line = header_line; // lines before the round
     while (!stop) {
+        // A round's text; at least as much again as the carried partial line, so a line
+        // longer than a round is read in a few doubling steps, not scanned again per round.
         const std::size_t round = n_pieces * std::max<std::size_t>(opt.block_bytes, 1);
-        const std::size_t want = have + round;
+        const std::size_t want = have + std::max(round, have);
         if (cap < want) { // first round (with room for the usual carry), or a very long line
-            const std::size_t grown_cap = std::max(want + (round >> 4), cap + cap / 2);
+            const std::size_t grown_cap = std::max(want + (want >> 4), cap + cap / 2);
             std::unique_ptr<char[]> grown(new char[grown_cap]);
             if (have)
                 std::memcpy(grown.get(), buf.get(), have);
