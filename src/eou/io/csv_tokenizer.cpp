@@ -239,6 +239,35 @@ constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                   1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                   1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+// The value of the 8 decimal digits at p, or false when one of the 8 bytes is not a digit. Byte
+// arithmetic in one 64-bit word: pairs of digits, then pairs of pairs, then the two halves (three
+// multiplications instead of a chain of eight).
+inline bool eight_digits(const char *p, std::uint64_t &value) {
+    std::uint64_t c;
+    std::memcpy(&c, p, 8);
+    if (((c & 0xF0F0F0F0F0F0F0F0u) | (((c + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) >> 4)) !=
+        0x3333333333333333u)
+        return false; // a byte whose high nibble is not 3, or whose low nibble is above 9
+    std::uint64_t x = c - 0x3030303030303030u;           // byte i: digit i (first digit lowest)
+    x = x * 10 + (x >> 8);                               // bytes 0, 2, 4, 6: two digits each
+    x = (x & 0x00FF00FF00FF00FFu) * 100 + ((x >> 16) & 0x00FF00FF00FF00FFu); // 16-bit 0, 2
+    x = (x & 0x0000FFFF0000FFFFu) * 10000 + ((x >> 32) & 0x0000FFFFu);     // low 32 bits
+    value = x & 0xFFFFFFFFu;
+    return true;
+}
+
+// The digits at d (at most 19 significant are used: more wrap m, and the caller refuses them).
+inline const char *scan_digits(const char *d, const char *last, std::uint64_t &m) {
+    std::uint64_t eight;
+    while (last - d >= 8 && eight_digits(d, eight)) {
+        m = m * 100000000u + eight;
+        d += 8;
+    }
+    while (d != last && static_cast<unsigned char>(*d - '0') < 10)
+        m = m * 10 + static_cast<unsigned>(*d++ - '0');
+    return d;
+}
+
 // The plain decimal a logger writes ("-0.012345678": an optional '-', digits, optionally '.' and
 // more digits, at most 19 digits, no exponent) when its digits as an integer m are at most 2^53:
 // then m and 10^k are exact doubles and the one division m / 10^k is the correctly rounded
@@ -248,16 +277,14 @@ inline const char *parse_plain_decimal(const char *p, const char *last, double &
     const char *d = neg ? p + 1 : p;
     const char *const digits = d;
     std::uint64_t m = 0; // wraps past 19 digits; such numbers are refused below
-    while (d != last && static_cast<unsigned char>(*d - '0') < 10)
-        m = m * 10 + static_cast<unsigned>(*d++ - '0');
+    d = scan_digits(d, last, m);
     const auto int_digits = d - digits;
     if (int_digits == 0)
         return nullptr;
     std::ptrdiff_t frac = 0;
     if (d != last && *d == '.') {
         const char *const f0 = ++d;
-        while (d != last && static_cast<unsigned char>(*d - '0') < 10)
-            m = m * 10 + static_cast<unsigned>(*d++ - '0');
+        d = scan_digits(d, last, m);
         frac = d - f0;
         if (frac == 0)
             return nullptr;
