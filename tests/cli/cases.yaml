@@ -636,6 +636,17 @@ cases:
         contains: ["deviation (deg/s)"]
       - file: "{tmp}/p-m_s2.svg"
         contains: ["deviation (m/s2)"]
+  # --- allan: bad rows of a log (CRLF, blank, comment and quoted lines) have the same file:line:col for every --jobs ---
+  - name: allan-bad-rows-one-job
+    args: [allan, -i, tests/data/allan-noise/bad-rows.csv, --jobs, "1"]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["tests/data/allan-noise/bad-rows.csv:7:12: column 'gx_dps': cannot parse \"1..5\" as a finite number\n", "tests/data/allan-noise/bad-rows.csv:8: expected 3 fields, found 2\n", "tests/data/allan-noise/bad-rows.csv:9:6: column 'gz_dps': cannot parse \"nan\" as a finite number\n"]
+  - name: allan-bad-rows-two-jobs
+    args: [allan, -i, tests/data/allan-noise/bad-rows.csv, --jobs, "2"]
+    exit: 2
+    stdout_empty: true
+    stderr_contains: ["tests/data/allan-noise/bad-rows.csv:7:12: column 'gx_dps': cannot parse \"1..5\" as a finite number\n", "tests/data/allan-noise/bad-rows.csv:8: expected 3 fields, found 2\n", "tests/data/allan-noise/bad-rows.csv:9:6: column 'gz_dps': cannot parse \"nan\" as a finite number\n"]
   # --- vendor survey listings (docs/cli.md "Survey CSV") ---
   - name: survey-vendor-space-aligned-with-preamble
     args: [run, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/vendor-listings/space-aligned-m.txt, --columns, "md,north,east,sigma_n"]

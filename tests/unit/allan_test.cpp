@@ -2,6 +2,7 @@
 // theory on synthetic records with known noise parameters.
 #include "eou/allan.hpp"
 #include "eou/error.hpp"
+#include "eou/io/csv_tokenizer.hpp"
 #include "eou/io/sensor_log.hpp"
 
 #include "test_util.hpp"
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -395,6 +397,209 @@ TEST(AllanLog, UnitsAndColumnsFromNames) {
     EXPECT_DOUBLE_EQ(log.rate_hz, 10.0);
 }
 
+// ---- sensor log blocks: the same values and errors whatever the split ---------------------------
+//
+// The CSV rows are parsed in blocks cut at line ends, several blocks at a time on an executor
+// (SensorLogOptions::for_each). A reading is written out as text (values as hex floats, or the
+// error messages) and compared between one block and blocks of a few bytes run in reverse order,
+// so every byte of the log is a block boundary in some split.
+
+struct Split {
+    std::size_t block_bytes;
+    unsigned parallelism;
+    bool reverse;
+};
+const Split kSplits[] = {{std::size_t{4} << 20, 1, false}, {1, 1, false}, {5, 2, true},
+                         {16, 3, false},                   {64, 4, true}, {100, 7, true}};
+
+std::string reading_of(eou::io::SensorLog log) {
+    std::ostringstream out;
+    out << std::hexfloat << "rows " << log.rows << ", rate " << log.rate_hz << ", time '"
+        << log.time_column << "'\n";
+    for (const auto &c : log.columns) {
+        out << c.name << ":";
+        for (double v : c.values)
+            out << ' ' << v;
+        out << '\n';
+    }
+    return out.str();
+}
+
+template <class Read> std::string reading_or_errors(Read read) {
+    try {
+        return reading_of(read());
+    } catch (const eou::InputErrors &e) {
+        std::string out;
+        for (const auto &one : e.errors())
+            out += std::string(one.what()) + "\n";
+        return out;
+    } catch (const eou::InputError &e) {
+        return std::string(e.what()) + "\n";
+    }
+}
+
+eou::io::SensorLogOptions split_options(const Split &s, std::optional<double> rate,
+                                        std::vector<std::string> columns) {
+    eou::io::SensorLogOptions opt;
+    opt.rate_hz = rate;
+    opt.columns = std::move(columns);
+    opt.block_bytes = s.block_bytes;
+    opt.parallelism = s.parallelism;
+    if (s.reverse)
+        opt.for_each = [](std::size_t n, const std::function<void(std::size_t)> &work) {
+            for (std::size_t i = n; i-- > 0;)
+                work(i);
+        };
+    return opt;
+}
+
+std::string read_split(const std::string &text, const Split &s, std::optional<double> rate = 100.0,
+                       std::vector<std::string> columns = {}) {
+    return reading_or_errors([&] {
+        std::istringstream in(text);
+        return eou::io::read_sensor_log(in, "log.csv", split_options(s, rate, columns));
+    });
+}
+
+struct LogCase {
+    const char *name;
+    std::string text;
+    std::optional<double> rate;
+    std::vector<std::string> columns;
+    std::string expect; // a part of the reading (a value or an error with its file:line:col)
+};
+
+std::vector<LogCase> log_cases() {
+    return {
+        {"blank lines, comments, quotes, CRLF",
+         "# logger v2\r\ngz_dps\r\n0.5\r\n\r\n  # note\r\n\"-0.25\"\r\n \t1.0 \r\n\t\r\n2\r\n",
+         100.0, {}, "gz_dps: 0x1p-1 -0x1p-2 0x1p+0 0x1p+1\n"},
+        {"no newline at the end", "gz_dps\n1\n2\n3", 100.0, {}, "gz_dps: 0x1p+0 0x1p+1 0x1.8p+1\n"},
+        {"bad value, CRLF", "gz_dps,gx_dps\r\n1,2\r\n3,4\r\n5, 1..5\r\n7,8\r\n", 100.0, {},
+         "log.csv:4:4: column 'gx_dps': cannot parse \"1..5\" as a finite number\n"},
+        {"bad value on the last line, no newline", "gz_dps\n1\n2\n3\nx", 100.0, {},
+         "log.csv:5:1: column 'gz_dps': cannot parse \"x\" as a finite number\n"},
+        {"missing field after comments",
+         "time_s,gz_dps\n0,1\n# c\n0.01,2\n\n0.02\n0.03,4\n", std::nullopt, {},
+         "log.csv:6: expected 2 fields, found 1\n"},
+        {"quoted bad value", "time_s,gz_dps\n0,\"1\"\n0.01,\" nan\"\n0.02,3\n", std::nullopt, {},
+         "log.csv:3:8: column 'gz_dps': cannot parse \"nan\" as a finite number\n"},
+        {"time not increasing after blank lines",
+         "t_ms;gz_dps\n0;1\n\n10;1\n\n\n5;1\n20;1\n", std::nullopt, {},
+         "log.csv:7: column 't_ms': time 0.005 s is not after the previous row's 0.01 s"},
+        {"gap after a comment", "time_s,gz_dps\n0,1\n0.01,1\n# pause\n0.05,1\n0.06,1\n0.07,1\n",
+         std::nullopt, {}, "log.csv:5: column 'time_s': step 0.04 from the previous row"},
+        {"selected columns, a skipped text field", "time_s,note,gz_dps,ax_mps2\n0,a,1,9.8\n"
+         "0.01,\"b,c\",2,9.7\n0.02,d,3,9.9\n0.03,e,4,9.6\n", std::nullopt, {"ax_mps2", "gz"},
+         "rows 4, rate 0x1.9p+6, time 'time_s'\nax_mps2: "},
+        {"fields after the used ones are not read", "gz_dps,note\n1,\"x\n2,y,z\n3\n", 100.0,
+         {"gz_dps"}, "gz_dps: 0x1p+0 0x1p+1 0x1.8p+1\n"},
+        {"more than 20 bad rows: the first 20", [] {
+             std::string t = "gz_dps\n";
+             for (int i = 0; i < 60; ++i)
+                 t += i % 2 ? "bad\n" : "1.5\n";
+             return t;
+         }(), 100.0, {}, "log.csv:41:1: column 'gz_dps': cannot parse \"bad\""},
+        {"20 field-count errors, then rows read on", [] {
+             std::string t = "time_s,gz_dps\n";
+             for (int i = 0; i < 20; ++i)
+                 t += "1\n";
+             for (int i = 0; i < 30; ++i)
+                 t += std::to_string(i) + (i == 25 ? ",oops\n" : ",1\n");
+             return t;
+         }(), std::nullopt, {}, "log.csv:21: expected 2 fields, found 1\n"},
+        {"blank-looking lines", "gz_dps\n1\n \r\n\r\r\n\t \n2\n \r3\n4\n", 100.0, {},
+         "gz_dps: 0x1p+0 0x1p+1 0x1p+2\n"},
+        {"a header and no rows", "gz_dps\n# nothing\n", 100.0, {},
+         "log.csv: the log has 0 data rows; need at least 2\n"},
+    };
+}
+
+TEST(SensorLogBlocks, SameValuesAndErrorsForEverySplit) {
+    for (const LogCase &c : log_cases()) {
+        const std::string whole = read_split(c.text, kSplits[0], c.rate, c.columns);
+        EXPECT_NE(whole.find(c.expect), std::string::npos) << c.name << ":\n" << whole;
+        for (const Split &s : kSplits)
+            EXPECT_EQ(read_split(c.text, s, c.rate, c.columns), whole)
+                << c.name << ": blocks of " << s.block_bytes << " bytes, " << s.parallelism
+                << " at a time" << (s.reverse ? ", in reverse order" : "");
+    }
+}
+
+TEST(SensorLogBlocks, FileByPathReadsAsTheStream) {
+    for (const LogCase &c : log_cases()) {
+        const std::string path = scratch_dir() + "eou_sensor_log_blocks.csv";
+        {
+            std::ofstream f(path, std::ios::binary);
+            f << c.text;
+        }
+        const std::string want = read_split(c.text, kSplits[0], c.rate, c.columns);
+        for (const Split &s : kSplits) {
+            const std::string got = reading_or_errors([&] {
+                return eou::io::read_sensor_log(path, split_options(s, c.rate, c.columns));
+            });
+            // Messages name the file as given.
+            std::string expected = want;
+            for (std::size_t at; (at = expected.find("log.csv")) != std::string::npos;)
+                expected.replace(at, 7, path);
+            EXPECT_EQ(got, expected) << c.name << ": blocks of " << s.block_bytes;
+        }
+    }
+}
+
+// Every spelling of a number reads as the same double whether the row takes the fast path (a
+// plain number) or the general one (the same number quoted), and as std::from_chars reads it.
+TEST(SensorLogBlocks, PlainAndQuotedNumbersReadTheSame) {
+    const std::vector<std::string> spellings = {
+        "0", "-0", "0.5", "-0.012345678", "+2.25", "1.", "00012.5", "123456789012345678",
+        "9007199254740992", "9007199254740993", "1234567890123456789", "12345678901234567890.5",
+        "3.14159265358979323846", "0.1", "-0.30000000000000004", "1e-5", "-2.5E+3", "4.9e-324",
+        "1.7976931348623157e308", "0.000000000000000000001", "99999999.99999999", "12345678.9"};
+    std::vector<std::string> all = spellings;
+    std::mt19937_64 gen(11);
+    std::normal_distribution<double> g(0.0, 0.01);
+    char buf[64];
+    for (int i = 0; i < 3000; ++i) { // a logger's "%.9f" and longer fixed-point spellings
+        std::snprintf(buf, sizeof buf, "%.*f", 6 + i % 13, g(gen) * (i % 7 == 0 ? 1e6 : 1.0));
+        all.push_back(buf);
+    }
+    std::string plain = "gz_dps\n", quoted = "gz_dps\n";
+    std::vector<double> want;
+    for (const std::string &s : all) {
+        plain += s + "\n";
+        quoted += "\"" + s + "\"\n";
+        double v = 0;
+        const char *first = s.data() + (s[0] == '+' ? 1 : 0);
+        const auto r = std::from_chars(first, s.data() + s.size(), v);
+        ASSERT_TRUE(r.ec == std::errc() && r.ptr == s.data() + s.size()) << s;
+        want.push_back(v);
+    }
+    for (const std::string *text : {&plain, &quoted}) {
+        std::istringstream in(*text);
+        eou::io::SensorLogOptions opt;
+        opt.rate_hz = 1;
+        const auto log = eou::io::read_sensor_log(in, "n.csv", opt);
+        ASSERT_EQ(log.columns[0].values.size(), want.size());
+        for (std::size_t i = 0; i < want.size(); ++i)
+            EXPECT_EQ(std::memcmp(&log.columns[0].values[i], &want[i], sizeof(double)), 0)
+                << all[i] << (text == &quoted ? " (quoted)" : "") << ": "
+                << log.columns[0].values[i] << " vs " << want[i];
+    }
+}
+
+// A line over the cap ends the reading with its own error at its line, as LineReader reports it,
+// wherever the blocks are cut (the bad row before it is not reported, as before).
+TEST(SensorLogBlocks, LineOverTheCapIsReportedAtItsLine) {
+    std::string text = "gz_dps\n1\nbad\n2\n";
+    text += std::string(eou::io::kMaxLineBytes + 1, '7') + "\n3\n";
+    for (const Split &s : {Split{std::size_t{4} << 20, 1, false}, Split{std::size_t{1} << 20, 3, true},
+                           Split{std::size_t{8} << 20, 2, false}})
+        EXPECT_EQ(read_split(text, s),
+                  "log.csv:5:1: line is longer than 16777216 bytes; expected a text file with one "
+                  "record per line\n")
+            << s.block_bytes;
+}
+
 // ---- CLI -------------------------------------------------------------------------------------
 
 int run_eou(const std::string &args, std::string *out = nullptr) {
@@ -606,6 +811,73 @@ TEST(AllanCli, JobsGiveTheSameOutput) {
     std::string single;
     ASSERT_EQ(run_eou("allan --input " + log + " --column gz", &single), 0) << single;
     EXPECT_EQ(single, three);
+}
+
+// A log of ~9.5 MB (more than one round of 4 MB blocks per thread) with bad rows and odd lines
+// just before and after the 4 MiB and 8 MiB offsets: the same messages for every --jobs, and
+// the same table once the bad rows are taken out.
+TEST(AllanCli, JobsGiveTheSameErrorsAcrossBlocks) {
+    const std::string path = scratch_dir() + "eou_allan_blocks.csv";
+    std::mt19937_64 gen(17);
+    std::normal_distribution<double> g(0.0, 0.01);
+    std::vector<std::string> lines = {"# gyro log", "gz_dps"};
+    char buf[64];
+    std::size_t bytes = 14;
+    std::vector<std::size_t> bad_lines;
+    std::vector<std::string> bad_rows;
+    const std::size_t near[] = {std::size_t{4} << 20, std::size_t{8} << 20};
+    std::size_t next_near = 0;
+    while (bytes < (std::size_t{19} << 19)) { // 9.5 MiB
+        std::snprintf(buf, sizeof buf, "%.9f", g(gen));
+        std::string row = buf;
+        if (next_near < 2 && bytes + 40 > near[next_near]) {
+            static const char *odd[] = {"1..5", "\"0.5\"", "", "# c", "nan", " 2.5\r", "x"};
+            for (const char *o : odd) {
+                lines.push_back(o);
+                bytes += std::strlen(o) + 1;
+                if (std::string(o) == "1..5" || std::string(o) == "nan" || std::string(o) == "x") {
+                    bad_lines.push_back(lines.size());
+                    bad_rows.push_back(o);
+                }
+            }
+            ++next_near;
+        }
+        lines.push_back(row);
+        bytes += row.size() + 1;
+    }
+    {
+        std::ofstream f(path, std::ios::binary);
+        for (const std::string &l : lines)
+            f << l << '\n';
+    }
+    std::string want;
+    for (std::size_t k = 0; k < bad_lines.size(); ++k)
+        want += "eou: error: " + path + ":" + std::to_string(bad_lines[k]) +
+                ":1: column 'gz_dps': cannot parse \"" + bad_rows[k] + "\" as a finite number\n";
+    ASSERT_EQ(bad_lines.size(), 6u);
+    std::string out;
+    for (const char *jobs : {"1", "2", "3"}) {
+        EXPECT_EQ(run_eou("allan --input " + path + " --rate 100 --jobs " + jobs, &out), 2);
+        EXPECT_EQ(out, want) << "--jobs " << jobs;
+    }
+    // Without the bad rows: one table for every --jobs.
+    {
+        std::ofstream f(path, std::ios::binary);
+        for (std::size_t i = 0; i < lines.size(); ++i)
+            if (std::find(bad_lines.begin(), bad_lines.end(), i + 1) == bad_lines.end())
+                f << lines[i] << '\n';
+    }
+    std::string one, other;
+    ASSERT_EQ(run_eou("allan --input " + path + " --rate 100 --jobs 1 --taus 1,2,3", &one), 0)
+        << one;
+    EXPECT_NE(one.find(" samples at 100 Hz"), std::string::npos) << one;
+    for (const char *jobs : {"2", "3"}) {
+        ASSERT_EQ(
+            run_eou("allan --input " + path + " --rate 100 --jobs " + jobs + " --taus 1,2,3", &other),
+            0)
+            << other;
+        EXPECT_EQ(other, one) << "--jobs " << jobs;
+    }
 }
 
 TEST(AllanCli, HugeIntegerOptionsAreErrorsNotCrashes) {
