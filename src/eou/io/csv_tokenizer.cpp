@@ -4,6 +4,7 @@
 #include <fast_float/fast_float.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <climits>
@@ -273,8 +274,10 @@ inline const char *scan_digits(const char *d, const char *last, std::uint64_t &m
 // then m and 10^k are exact doubles and the one division m / 10^k is the correctly rounded
 // value, the same double fast_float returns. nullptr for anything else (the caller falls back).
 inline const char *parse_plain_decimal(const char *p, const char *last, double &v) {
-    const bool neg = p != last && *p == '-';
-    const char *d = neg ? p + 1 : p;
+    // The sign without a branch (it is random in a noise log: a branch would be mispredicted
+    // for half the rows).
+    const unsigned neg = p != last && *p == '-';
+    const char *d = p + neg;
     const char *const digits = d;
     std::uint64_t m = 0; // wraps past 19 digits; such numbers are refused below
     d = scan_digits(d, last, m);
@@ -294,7 +297,7 @@ inline const char *parse_plain_decimal(const char *p, const char *last, double &
     if (d != last && (*d == 'e' || *d == 'E' || *d == '.'))
         return nullptr;
     const double x = static_cast<double>(m) / kExactPow10[frac];
-    v = neg ? -x : x;
+    v = std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) | std::uint64_t{neg} << 63);
     return d;
 }
 
