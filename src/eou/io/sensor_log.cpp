@@ -295,7 +295,7 @@ void finish_timing(SensorLog &log, const std::optional<TimeColumn> &time_col,
 // arrays of their own, and the arrays are appended in file order. What a piece finds wrong is
 // kept as events with piece-relative line numbers and replayed in order afterwards, so values,
 // errors and their file:line:col are the same for any number of pieces. Memory: the log's
-// values plus one round (pieces x block_bytes of text and their values).
+// values plus two rounds (pieces x block_bytes of text and their values each).
 
 // How a data row is read: field k of the row goes to slot[k] (a data column, n_data for the
 // time column, -1 for a field not used); a row needs `need` fields.
@@ -528,60 +528,106 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
     };
     std::vector<double> time;
     RowLines row_lines;
-    const std::size_t n_pieces = std::max(1u, opt.parallelism);
+    // More pieces than threads: the executor hands them out as threads come free, so the thread
+    // that also reads the next round (task 0) costs the round little.
+    const unsigned threads = std::max(1u, opt.parallelism);
+    const std::size_t n_pieces = threads == 1 ? 1 : 4 * std::size_t{threads};
+    const std::size_t round_bytes = n_pieces * std::max<std::size_t>(opt.block_bytes, 1);
     const ForEach &for_each = opt.for_each ? opt.for_each : ForEach(for_each_in_order);
-    std::vector<Piece> pieces(n_pieces);
-    std::vector<std::size_t> cut(n_pieces + 1);
-    std::unique_ptr<char[]> buf;
-    std::size_t cap = 0, have = 0;
-    bool eof = false, reserved = size == 0, stop = false;
-    std::int64_t base_line = header_line; // lines before the round
-    while (!stop) {
-        // A round's text; at least as much again as the carried partial line, so a line
-        // longer than a round is read in a few doubling steps, not scanned again per round.
-        const std::size_t round = n_pieces * std::max<std::size_t>(opt.block_bytes, 1);
-        const std::size_t want = have + std::max(round, have);
-        if (cap < want) { // first round (with room for the usual carry), or a very long line
-            const std::size_t grown_cap = std::max(want + (want >> 4), cap + cap / 2);
-            std::unique_ptr<char[]> grown(new char[grown_cap]);
-            if (have)
-                std::memcpy(grown.get(), buf.get(), have);
-            buf = std::move(grown);
-            cap = grown_cap;
-        }
-        while (have < want && !eof) {
-            const std::size_t got = in.read_raw(buf.get() + have, want - have);
+    // Two rounds in turn: while the pieces of one are parsed, task 0 appends the values of the
+    // one before (already checked) and reads the text of the one after.
+    struct Round {
+        std::unique_ptr<char[]> buf;
+        std::size_t cap = 0, have = 0;
+        std::vector<Piece> pieces;
+        std::vector<std::size_t> cut;
+        bool pending = false; // merged, values not appended yet
+    };
+    Round rounds[2];
+    for (Round &r : rounds) {
+        r.pieces.resize(n_pieces);
+        r.cut.resize(n_pieces + 1);
+    }
+    bool eof = false;
+    auto reserve = [](Round &r, std::size_t want, bool keep) {
+        if (r.cap >= want)
+            return;
+        const std::size_t grown_cap = std::max(want + (want >> 4), r.cap + r.cap / 2);
+        std::unique_ptr<char[]> grown(new char[grown_cap]);
+        if (keep && r.have)
+            std::memcpy(grown.get(), r.buf.get(), r.have);
+        r.buf = std::move(grown);
+        r.cap = grown_cap;
+    };
+    // Reads into r until it holds `want` bytes or the input has ended.
+    auto fill = [&](Round &r, std::size_t want) {
+        reserve(r, want, true);
+        while (r.have < want && !eof) {
+            const std::size_t got = in.read_raw(r.buf.get() + r.have, want - r.have);
             eof = got == 0;
-            have += got;
+            r.have += got;
         }
-        if (have == 0)
-            break;
-        // Whole lines only (all of it at the end of the input).
-        std::size_t usable = have;
-        if (!eof) {
-            const auto *nl = static_cast<const char *>(::memrchr(buf.get(), '\n', have));
-            if (!nl) { // one line longer than a round: read on, up to the cap
-                if (have > F.max_line + 1)
-                    throw line_too_long(path, base_line + 1, F.max_line);
-                continue;
+    };
+    auto append_values = [&](Round &r) {
+        for (const Piece &P : r.pieces) {
+            for (std::size_t c = 0; c < F.n_data; ++c)
+                append(log.columns[c].values, P.values[c]);
+            if (time_col)
+                append(time, P.time);
+        }
+        r.pending = false;
+    };
+    bool reserved = size == 0, stop = false;
+    std::int64_t base_line = header_line; // lines before the round
+    std::uint64_t data_bytes = 0;         // bytes of the rounds before
+    int cur = 0;
+    fill(rounds[0], round_bytes);
+    for (;;) {
+        Round &R = rounds[cur], &next = rounds[1 - cur];
+        // Whole lines only (all of it at the end of the input). A line longer than a round is
+        // read on in doubling steps (not scanned again per round), up to the cap.
+        std::size_t usable = R.have;
+        while (!eof) {
+            if (const auto *nl = static_cast<const char *>(::memrchr(R.buf.get(), '\n', R.have))) {
+                usable = static_cast<std::size_t>(nl - R.buf.get()) + 1;
+                break;
             }
-            usable = static_cast<std::size_t>(nl - buf.get()) + 1;
+            if (R.have > F.max_line + 1)
+                throw line_too_long(path, base_line + 1, F.max_line);
+            fill(R, R.have + std::max(round_bytes, R.have));
+            usable = R.have;
         }
-        cut[0] = 0;
+        if (usable == 0)
+            break;
+        R.cut[0] = 0;
         for (std::size_t k = 1; k < n_pieces; ++k) {
-            const std::size_t from = std::max(cut[k - 1], usable / n_pieces * k);
+            const std::size_t from = std::max(R.cut[k - 1], usable / n_pieces * k);
             const auto *nl = from < usable ? static_cast<const char *>(std::memchr(
-                                                 buf.get() + from, '\n', usable - from))
+                                                 R.buf.get() + from, '\n', usable - from))
                                            : nullptr;
-            cut[k] = nl ? static_cast<std::size_t>(nl - buf.get()) + 1 : usable;
+            R.cut[k] = nl ? static_cast<std::size_t>(nl - R.buf.get()) + 1 : usable;
         }
-        cut[n_pieces] = usable;
-        const char *const text = buf.get();
-        for_each(n_pieces, [&](std::size_t k) {
-            parse_piece(F, text + cut[k], text + cut[k + 1], pieces[k]);
+        R.cut[n_pieces] = usable;
+        // The partial last line starts the next round.
+        const std::size_t carry = R.have - usable;
+        reserve(next, carry + round_bytes, false);
+        std::memcpy(next.buf.get(), R.buf.get() + usable, carry);
+        next.have = carry;
+        const bool more = !eof;
+        const char *const text = R.buf.get();
+        for_each(n_pieces + 1, [&](std::size_t task) {
+            if (task == 0) {
+                if (next.pending)
+                    append_values(next);
+                if (more)
+                    fill(next, carry + round_bytes);
+                return;
+            }
+            const std::size_t k = task - 1;
+            parse_piece(F, text + R.cut[k], text + R.cut[k + 1], R.pieces[k]);
         });
         for (std::size_t k = 0; k < n_pieces && !stop; ++k) {
-            const Piece &P = pieces[k];
+            const Piece &P = R.pieces[k];
             for (const PieceEvent &ev : P.events) {
                 if (ev.kind == PieceEvent::Error) {
                     add_error({path, location_line(base_line + ev.line), ev.column, ev.field},
@@ -602,8 +648,8 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
                 reserved = true;
                 const std::size_t rows =
                     static_cast<std::size_t>(log.rows) +
-                    expected_rows(size, in.bytes_read() - (have - cut[k + 1]),
-                                  cut[k + 1] - cut[k], P.rows);
+                    expected_rows(size, data_bytes + R.cut[k + 1], R.cut[k + 1] - R.cut[k],
+                                  P.rows);
                 for (LogColumn &c : log.columns)
                     c.values.reserve(rows);
                 if (time_col)
@@ -611,20 +657,21 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
             }
             for (const auto &[r, l] : P.line_jumps)
                 row_lines.add(static_cast<std::size_t>(log.rows) + r, base_line + l);
-            for (std::size_t c = 0; c < F.n_data; ++c)
-                append(log.columns[c].values, P.values[c]);
-            if (time_col)
-                append(time, P.time);
             log.rows += static_cast<std::int64_t>(P.rows);
             base_line += P.lines;
         }
-        if (!stop) {
-            std::memmove(buf.get(), buf.get() + usable, have - usable);
-            have -= usable;
-            if (eof && have == 0)
-                break;
-        }
+        if (stop)
+            break;
+        R.pending = true;
+        data_bytes += usable;
+        if (!more && carry == 0)
+            break;
+        cur = 1 - cur;
     }
+    if (!stop) // the values of the last rounds, in order
+        for (Round *r : {&rounds[1 - cur], &rounds[cur]})
+            if (r->pending)
+                append_values(*r);
     if (in.bad())
         add_error({path, location_line(base_line), 0, {}}, "read error");
     if (!errors.empty())
