@@ -1,6 +1,6 @@
 // Sensor log / calibration CSV readers and the datasheet YAML writer (see sensor_log.hpp); raw
-// binary logs are in binary_log.cpp. Slightly above ~600 lines: the two CSV readers share the
-// column, unit and error conventions kept here.
+// binary logs are in binary_log.cpp. About 900 lines: the two CSV readers share the column,
+// unit and error conventions kept here, and the sensor log rows are read in blocks (below).
 #include "eou/io/text.hpp"
 #include "eou/io/sensor_log.hpp"
 
