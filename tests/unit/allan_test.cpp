@@ -409,8 +409,9 @@ struct Split {
     unsigned parallelism;
     bool reverse;
 };
-const Split kSplits[] = {{std::size_t{4} << 20, 1, false}, {1, 1, false}, {5, 2, true},
-                         {16, 3, false},                   {64, 4, true}, {100, 7, true}};
+const Split kSplits[] = {{std::size_t{4} << 20, 1, false}, {1, 1, false},  {5, 2, true},
+                         {16, 3, false},                   {64, 4, true},  {100, 7, true},
+                         {std::size_t{1} << 19, 40, false}, {3, 40, true}};
 
 std::string reading_of(eou::io::SensorLog log) {
     std::ostringstream out;

@@ -530,9 +530,13 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
     RowLines row_lines;
     // More pieces than threads: the executor hands them out as threads come free, so the thread
     // that also reads the next round (task 0) costs the round little.
-    const unsigned threads = std::max(1u, opt.parallelism);
+    // Memory stays bounded on a machine with many cores: at most 16 threads' worth of pieces,
+    // and the pieces of a round share about 8 MiB (when that is less than block_bytes each).
+    const unsigned threads = std::clamp(opt.parallelism, 1u, 16u);
     const std::size_t n_pieces = threads == 1 ? 1 : 4 * std::size_t{threads};
-    const std::size_t round_bytes = n_pieces * std::max<std::size_t>(opt.block_bytes, 1);
+    const std::size_t block =
+        std::max<std::size_t>(1, std::min(opt.block_bytes, (std::size_t{8} << 20) / n_pieces));
+    const std::size_t round_bytes = n_pieces * block;
     const ForEach &for_each = opt.for_each ? opt.for_each : ForEach(for_each_in_order);
     // Two rounds in turn: while the pieces of one are parsed, task 0 appends the values of the
     // one before (already checked) and reads the text of the one after.

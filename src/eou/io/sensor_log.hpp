@@ -68,10 +68,11 @@ struct SensorLogOptions {
     double gap_tolerance = 0.5;
     // Reserve one extra slot per column so the data can be integrated in place.
     bool reserve_extra = true;
-    // The CSV rows are parsed in blocks of about `block_bytes` (cut at line ends), 4 x
-    // `parallelism` blocks at a time (one when parallelism is 1) through `for_each` (empty: in
-    // order on the calling thread), which also reads the next blocks meanwhile; the values and
-    // the errors are the same for any executor, parallelism and block size.
+    // The CSV rows are parsed in blocks of about `block_bytes` (cut at line ends; smaller when
+    // 4 x `parallelism` blocks would exceed 8 MiB), 4 x `parallelism` blocks at a time (one when
+    // parallelism is 1; parallelism above 16 counts as 16) through `for_each` (empty: in order on
+    // the calling thread), which also reads the next blocks meanwhile; the values and the
+    // errors are the same for any executor, parallelism and block size.
     ForEach for_each;
     unsigned parallelism = 1;
     std::size_t block_bytes = std::size_t{1} << 19;
