@@ -814,7 +814,7 @@ TEST(AllanCli, JobsGiveTheSameOutput) {
     EXPECT_EQ(single, three);
 }
 
-// A log of ~9.5 MB (more than one round of 4 MB blocks per thread) with bad rows and odd lines
+// A log of ~9.5 MB (several rounds of 512 KiB blocks for any --jobs) with bad rows and odd lines
 // just before and after the 4 MiB and 8 MiB offsets: the same messages for every --jobs, and
 // the same table once the bad rows are taken out.
 TEST(AllanCli, JobsGiveTheSameErrorsAcrossBlocks) {
