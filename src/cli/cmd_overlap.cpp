@@ -56,10 +56,17 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
         rs.sigma = o.in.sigma;
         rs.ellipsoid = false;
         rs.propagation.time = o.in.well.time_base();
-        const WellResult r = run_well(WellTools(model), read.survey, rs);
+        // Block by block: the check keeps running maxima, not the rows.
+        if (read.survey.size() == 0)
+            throw InputError({read.survey.source, 0, 0, ""}, "the survey has no stations");
+        const WellTools tools(model);
+        SurveyStations stations(read.survey);
+        WellRun run(tools, stations, rs);
         ToleranceCheck check(tol, rule);
-        for (const StationRow &row : r.rows)
-            check.add(row);
+        WellRun::Block b;
+        while (run.next(b))
+            for (const StationRow &row : b.rows)
+                check.add(row);
         const std::size_t w = check.worst_tolerance();
         std::string line = "column " + std::to_string(i + 1) + " tolerances (" +
                            std::string(policy_name(rule.policy)) + "): ";

@@ -1,5 +1,6 @@
 #include "eou/compare.hpp"
 
+#include "eou/error.hpp"
 #include "eou/run.hpp"
 
 #include <algorithm>
@@ -24,7 +25,12 @@ CompareRow compare_one(const WellTools& tools, const Survey& survey,
     rs.ellipsoid = false; // tolerances need sigmas and the horizontal ellipse only
     rs.propagation.per_term = o.budget;
     rs.propagation.time = o.time;
-    WellRun run(tools, survey, rs);
+    // Chunk by chunk over the survey in memory: the run holds no per-station arrays of its own,
+    // and the tolerance check and the TD values need only the running state below.
+    if (survey.size() == 0)
+        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
+    SurveyStations stations(survey);
+    WellRun run(tools, stations, rs);
     ToleranceCheck check(tolerances, {o.policy, o.metric}, design);
     const std::size_t n = survey.size();
     WellRun::Block b;

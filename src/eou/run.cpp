@@ -6,7 +6,9 @@
 #include "eou/leg_runner.hpp"
 #include "eou/well.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <optional>
 
 #include "eou/parameter_check.hpp"
@@ -205,6 +207,34 @@ struct WellRun::Impl {
     }
 };
 
+SurveyStations::SurveyStations(const Survey &s, std::size_t chunk)
+    : survey_(s), chunk_(std::max<std::size_t>(1, chunk)) {
+    // Field by field: copying the survey and clearing its arrays would hold it twice.
+    header_.source = s.source;
+    header_.has_leg_column = s.has_leg_column;
+    header_.azimuth_reference = s.azimuth_reference;
+    header_.params = s.params;
+    header_.metadata = s.metadata;
+}
+
+std::size_t SurveyStations::read(Survey &chunk, std::size_t max) {
+    const std::size_t n = std::min({max, chunk_, survey_.size() - next_});
+    const auto from = static_cast<std::ptrdiff_t>(next_), to = static_cast<std::ptrdiff_t>(next_ + n);
+    auto take = [&](auto &dst, const auto &src) {
+        // Optional columns (tvd, time_s, leg, line) are either complete or empty.
+        if (src.size() >= next_ + n) dst.insert(dst.end(), src.begin() + from, src.begin() + to);
+    };
+    take(chunk.md, survey_.md);
+    take(chunk.inc, survey_.inc);
+    take(chunk.azi, survey_.azi);
+    take(chunk.tvd, survey_.tvd);
+    take(chunk.time_s, survey_.time_s);
+    take(chunk.line, survey_.line);
+    take(chunk.leg, survey_.leg);
+    next_ += n;
+    return n;
+}
+
 WellRun::WellRun(const WellTools &tools, const Survey &survey, const RunSettings &settings,
                  WarningSink warn) {
     if (survey.size() == 0)
@@ -352,6 +382,27 @@ void set_legs_from_column(WellTools &tools, const Survey &s) {
                                           "no to_md");
         t.to_md = to;
     }
+}
+
+EndPosition end_position(const WellTools &tools, const Survey &survey, const RunSettings &settings) {
+    if (survey.size() == 0)
+        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
+    SurveyStations stations(survey, kStreamChunk);
+    const WellTools &t = WellRun::Impl::checked(tools);
+    WellPreparer prep(t.first_model(), stations.header(), settings.cli, settings.method,
+                      WellRun::Impl::layer(t));
+    Survey chunk;
+    WellGeometry geometry;
+    Positions positions;
+    EndPosition end;
+    while (stations.read(chunk, kStreamChunk) > 0) {
+        prep.add(chunk, geometry, positions);
+        end = {positions.north.back(), positions.east.back(), positions.tvd.back()};
+        for (auto *v : {&chunk.md, &chunk.inc, &chunk.azi, &chunk.tvd, &chunk.time_s}) v->clear();
+        chunk.line.clear();
+        chunk.leg.clear();
+    }
+    return end;
 }
 
 WellResult run_well(const WellTools &tools, const Survey &survey, const RunSettings &settings) {

@@ -93,7 +93,29 @@ public:
     virtual bool done() const = 0;
 };
 
+// A whole survey in memory as a StationSource (the survey must outlive it). Given this, WellRun
+// works chunk by chunk (geometry and positions of `chunk` stations at a time, rows bit-identical
+// to the whole-survey form), so a run over an in-memory survey holds the survey's own arrays and
+// nothing per station besides: compare, report and overlap use it.
+class SurveyStations : public StationSource {
+public:
+    static constexpr std::size_t kChunk = 4096; // stations per read
+    explicit SurveyStations(const Survey& survey, std::size_t chunk = kChunk);
+    const Survey& header() const override { return header_; }
+    std::size_t read(Survey& chunk, std::size_t max) override;
+    bool done() const override { return next_ >= survey_.size(); }
+
+private:
+    const Survey& survey_;
+    Survey header_; // the survey without its stations
+    std::size_t chunk_, next_ = 0;
+};
+
 using WarningSink = std::function<void(const std::string&)>;
+
+struct EndPosition {
+    double north = 0, east = 0, tvd = 0; // m
+};
 
 class WellRun {
 public:
@@ -134,7 +156,14 @@ public:
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
+    friend EndPosition end_position(const WellTools&, const Survey&, const RunSettings&);
 };
+
+// The position of the last station (m: north, east, TVD), bit-identical to the last row of a
+// WellRun with the same inputs, from the well preparation alone (no propagation): for a caller
+// that needs TD before it streams the rows (the report's vertical section along TD's azimuth).
+// Throws what the preparation of a WellRun throws.
+EndPosition end_position(const WellTools& tools, const Survey& survey, const RunSettings& settings);
 
 struct WellResult {
     std::vector<StationRow> rows;
