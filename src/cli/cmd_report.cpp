@@ -113,7 +113,13 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         if (path == "-")
             throw Error("--survey -: eou report hashes its inputs; give a file");
         ReportSurvey s;
-        s.sha256 = sha256_hex(file_bytes(path));
+        {
+            // Hashed in blocks: the file is not held in memory beside its survey.
+            std::ifstream f(path, std::ios::binary);
+            if (!f)
+                throw InputError({path, 0, 0, ""}, "cannot open the file");
+            s.sha256 = sha256_hex(f);
+        }
         io::SurveyReadResult read = io::read_survey_csv_file(path, ctx.in, o.well.read_options());
         for (const auto &w : read.warnings)
             ctx.warn(w);
@@ -283,12 +289,23 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         in.clearance = std::move(rc);
     }
 
-    Report rep = make_report(in, format, stem);
+    // Every file is written to a temporary first; all are committed only when all are written
+    // (the station CSVs, streamed while the report is made, too: discarded if it fails).
+    std::vector<std::unique_ptr<io::AtomicFile>> streamed;
+    const ReportFileOpener open = [&](const std::string &name) -> std::ostream & {
+        streamed.push_back(std::make_unique<io::AtomicFile>(dir + name, ctx.out));
+        return streamed.back()->stream();
+    };
+    Report rep = make_report(in, format, stem, open);
     for (const auto &w : rep.warnings)
         ctx.warn(w);
-    // Every file is written to a temporary first; all are committed only when all are written.
     std::vector<std::unique_ptr<io::AtomicFile>> files;
+    std::size_t next_streamed = 0;
     for (const auto &f : rep.files) {
+        if (f.streamed) {
+            files.push_back(std::move(streamed.at(next_streamed++)));
+            continue;
+        }
         files.push_back(std::make_unique<io::AtomicFile>(dir + f.name, ctx.out));
         files.back()->stream() << f.content;
     }

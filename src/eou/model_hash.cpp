@@ -6,7 +6,9 @@
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
+#include <istream>
 #include <map>
+#include <vector>
 
 namespace eou {
 
@@ -20,12 +22,33 @@ std::string num(double v) {
 
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string("none"); }
 
+// Lower-case hex of the digest of `ctx`.
+std::string digest_hex(sha256_ctx& ctx);
+
 } // namespace
 
 std::string sha256_hex(const std::string& data) {
     sha256_ctx ctx;
     sha256_init(&ctx);
     sha256_update(&ctx, data.size(), reinterpret_cast<const std::uint8_t*>(data.data()));
+    return digest_hex(ctx);
+}
+
+std::string sha256_hex(std::istream& in) {
+    sha256_ctx ctx;
+    sha256_init(&ctx);
+    std::vector<char> block(1 << 16);
+    while (in) {
+        in.read(block.data(), static_cast<std::streamsize>(block.size()));
+        const auto got = static_cast<std::size_t>(in.gcount());
+        if (got > 0) sha256_update(&ctx, got, reinterpret_cast<const std::uint8_t*>(block.data()));
+    }
+    return digest_hex(ctx);
+}
+
+namespace {
+
+std::string digest_hex(sha256_ctx& ctx) {
     std::uint8_t digest[SHA256_DIGEST_SIZE];
     sha256_digest(&ctx, sizeof digest, digest);
     static constexpr char kHex[] = "0123456789abcdef";
@@ -37,6 +60,8 @@ std::string sha256_hex(const std::string& data) {
     }
     return out;
 }
+
+} // namespace
 
 std::string canonical_formula(const std::string& text) {
     static const std::map<std::string, std::string> alias = {

@@ -17,11 +17,14 @@
 
 #include "eou/model.hpp"
 
+#include <iosfwd>
 #include <string>
 
 namespace eou {
 
 std::string sha256_hex(const std::string& data);
+// The same hash of everything `in` delivers, read in blocks (a file of any size is never held).
+std::string sha256_hex(std::istream& in);
 std::string canonical_formula(const std::string& text);
 std::string canonical_term_text(const ErrorTerm& t);
 std::string canonical_model_text(const ToolModel& m);

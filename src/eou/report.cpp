@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace eou {
@@ -64,37 +66,126 @@ std::string fixed(double v, int decimals) {
     return o.str();
 }
 
-// One model along one survey.
-using Run = WellResult;
-
-struct AxisSeries {
-    std::vector<double> md, n, e, v, h; // K-sigma, m
+// One model along one survey, as the report shows it. The rows stream past once (WellRun over
+// the survey in memory, block by block) and only what the tables and plots use is kept: the
+// tie-on and TD rows, the tolerance check, every plotted series already reduced to the points
+// svg::write_svg draws (svg::Decimator: the same SVG bytes as from every point), the rows at the
+// plan view's ellipse depths and the rows of the station table. The CSV of every station beside
+// the report is written as the rows pass, never held.
+struct Run {
+    StationRow first, last; // the tie-on and TD
+    std::vector<std::string> term_codes;
+    std::vector<Cov6> per_term_last; // per term at TD
+    std::vector<std::string> warnings;
+    std::optional<ToleranceCheck> check;
+    svg::Series sigma[4];            // K-sigma north, east, TVD, horizontal semi-major vs MD
+    std::vector<svg::Series> limits; // per tolerance: its limit vs MD
+    svg::Series path;                // plan view: east, north
+    svg::Series section[3];          // vertical section: path, -w, +w (displacement, TVD)
+    std::vector<StationRow> ellipse_rows; // at RunPlan::ellipses
+    std::vector<StationRow> table_rows;   // the station table's stations
 };
 
-AxisSeries sigmas(const Run &r) {
-    AxisSeries s;
-    for (const StationRow &row : r.rows) {
-        s.md.push_back(row.md);
-        s.n.push_back(row.k_sigma.sigma_n);
-        s.e.push_back(row.k_sigma.sigma_e);
-        s.v.push_back(row.k_sigma.sigma_v);
-        s.h.push_back(row.k_sigma.horizontal.major);
-    }
-    return s;
-}
+// What a run keeps besides its summary.
+struct RunPlan {
+    std::vector<std::size_t> ellipses;  // station indices, ascending (repeats allowed)
+    std::size_t table_step = 0;         // station table: every step-th station and TD; 0: none
+    bool section = false;               // vertical section along (un, ue)
+    double un = 1, ue = 0;
+    io::TableWriter *csv = nullptr;     // every station (eou run's columns to horiz_major_azi)
+};
 
-const std::vector<double> &axis_values(const AxisSeries &s, ToleranceAxis a) {
+std::size_t axis_index(ToleranceAxis a) {
     switch (a) {
     case ToleranceAxis::North:
-        return s.n;
+        return 0;
     case ToleranceAxis::East:
-        return s.e;
+        return 1;
     case ToleranceAxis::Tvd:
-        return s.v;
+        return 2;
     case ToleranceAxis::Horizontal:
         break;
     }
-    return s.h;
+    return 3;
+}
+
+Run run_model(const WellTools &tools, const Survey &survey, const RunSettings &rs,
+              const ReportInputs &in, const DesignReference &design, const RunPlan &plan) {
+    Run r;
+    const std::size_t n = survey.size();
+    if (n == 0)
+        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
+    SurveyStations stations(survey);
+    WellRun run(tools, stations, rs);
+    for (const ErrorTerm *t : run.terms())
+        r.term_codes.push_back(t->code);
+    r.check.emplace(in.tolerances, in.tolerance_rule, design);
+    std::vector<svg::Decimator> sig(4, svg::Decimator(n)), lim(in.tolerances.size(), svg::Decimator(n)),
+        sec(plan.section ? 3 : 0, svg::Decimator(n));
+    svg::Decimator path(n);
+    const double k = in.sigma, un = plan.un, ue = plan.ue;
+    std::size_t e = 0;
+    WellRun::Block b;
+    while (run.next(b)) {
+        for (const StationRow &row : b.rows) {
+            const std::size_t i = row.index;
+            if (i == 0)
+                r.first = row;
+            if (i + 1 == n)
+                r.last = row;
+            r.check->add(row);
+            const StationUncertainty &u = row.k_sigma;
+            sig[0].add(row.md, u.sigma_n);
+            sig[1].add(row.md, u.sigma_e);
+            sig[2].add(row.md, u.sigma_v);
+            sig[3].add(row.md, u.horizontal.major);
+            for (std::size_t t = 0; t < lim.size(); ++t)
+                lim[t].add(row.md, limit_at(in.tolerances[t], row.md));
+            path.add(row.east, row.north);
+            if (plan.section) {
+                const Cov6 &cv = row.cov;
+                // K sigma of the projection on the section direction (not an axis sigma).
+                const double var = un * un * cv.nn + ue * ue * cv.ee + 2 * un * ue * cv.ne;
+                const double d = un * row.north + ue * row.east;
+                const double w = k * std::sqrt(std::max(var, 0.0));
+                sec[0].add(d, row.tvd);
+                sec[1].add(d - w, row.tvd);
+                sec[2].add(d + w, row.tvd);
+            }
+            for (; e < plan.ellipses.size() && plan.ellipses[e] == i; ++e)
+                r.ellipse_rows.push_back(row);
+            if (plan.table_step > 0 && (i % plan.table_step == 0 || i + 1 == n))
+                r.table_rows.push_back(row);
+            if (plan.csv) {
+                io::TableWriter &w = *plan.csv;
+                w.begin_row();
+                for (double v : {row.md, row.inc / units::kDeg, row.azi / units::kDeg, row.north,
+                                 row.east, row.tvd, row.cov.nn, row.cov.ee, row.cov.vv,
+                                 row.cov.ne, row.cov.nv, row.cov.ev, u.sigma_n, u.sigma_e,
+                                 u.sigma_v, u.horizontal.major, u.horizontal.minor,
+                                 u.horizontal.major_azi / units::kDeg})
+                    w.number(v);
+                w.end_row();
+            }
+        }
+        if (b.raw.first + b.raw.count == n) {
+            const std::size_t j = b.raw.count - 1;
+            r.per_term_last.clear();
+            for (const auto &pt : b.raw.per_term)
+                r.per_term_last.push_back(
+                    {pt[0][j], pt[1][j], pt[2][j], pt[3][j], pt[4][j], pt[5][j]});
+        }
+    }
+    r.warnings = run.warnings();
+    for (std::size_t a = 0; a < 4; ++a)
+        sig[a].take(r.sigma[a]);
+    r.limits.resize(lim.size());
+    for (std::size_t t = 0; t < lim.size(); ++t)
+        lim[t].take(r.limits[t]);
+    path.take(r.path);
+    for (std::size_t c = 0; c < sec.size(); ++c)
+        sec[c].take(r.section[c]);
+    return r;
 }
 
 // The legs of the first survey program among the inputs, as shaded MD ranges (alternating greys).
@@ -121,7 +212,8 @@ std::vector<svg::Band> leg_bands(const ReportInputs &in, double td) {
 
 } // namespace
 
-Report make_report(const ReportInputs &in, ReportFormat format, const std::string &stem) {
+Report make_report(const ReportInputs &in, ReportFormat format, const std::string &stem,
+                   const ReportFileOpener &open) {
     if (in.models.empty())
         throw Error("eou report needs at least one --model");
     if (in.surveys.empty())
@@ -131,10 +223,24 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
     const double k = in.sigma;
     const std::string ks = num(k, 4) + "σ";
 
-    // Every model along every survey (the same path as eou run).
+    // Every model along every survey (the same path as eou run), each streamed once.
     std::vector<std::vector<Run>> runs(in.surveys.size());
-    for (std::size_t s = 0; s < in.surveys.size(); ++s)
-        for (const auto &m : in.models) {
+    for (std::size_t s = 0; s < in.surveys.size(); ++s) {
+        const Survey &sv = in.surveys[s].survey;
+        const std::size_t n = sv.size();
+        RunPlan plan;
+        const std::size_t ne = std::max<std::size_t>(1, std::min(in.ellipses, n - 1));
+        for (std::size_t e = 1; e <= ne; ++e)
+            plan.ellipses.push_back((n - 1) * e / ne);
+        // The station table and every station's CSV (first model) and the vertical section
+        // along TD's azimuth (every model) are not on a site report's compact hole pages.
+        const std::size_t step =
+            n <= kMaxStationRows ? 1 : (n + kMaxStationRows - 2) / (kMaxStationRows - 1);
+        std::ostringstream csv_text;
+        std::unique_ptr<io::TableWriter> csv;
+        std::string csv_name;
+        for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
+            const ReportModel &m = in.models[mi];
             RunSettings rs;
             rs.cli = in.cli;
             rs.sigma = k;
@@ -144,11 +250,48 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             rs.source_name = in.surveys[s].file;
             rs.covariance_name = (m.program ? "the covariance of program " : "the covariance of model ") +
                                  m.label();
-            Run r = run_well(m.program ? *m.program : WellTools(m.model), in.surveys[s].survey, rs);
+            const WellTools tools = m.program ? *m.program : WellTools(m.model);
+            plan.table_step = !in.site && mi == 0 ? step : 0;
+            if (!in.site && mi == 0 && n > 0) {
+                // The section's direction: TD of the first model, before its rows stream.
+                const EndPosition td = end_position(tools, sv, rs);
+                const double vs_az =
+                    (std::hypot(td.north, td.east) > 1e-9) ? std::atan2(td.east, td.north) : 0.0;
+                plan.section = true;
+                plan.un = std::cos(vs_az);
+                plan.ue = std::sin(vs_az);
+            }
+            // Past the bound, every station goes to a CSV beside the report (eou run's columns).
+            if (!in.site && mi == 0 && step > 1) {
+                csv_name = stem + "-stations-" + std::to_string(s + 1) + ".csv";
+                io::TableWriter::Options wo;
+                std::vector<std::string> cols = io::station_columns(false);
+                cols.resize(18); // through horiz_major_azi: the report derives no ellipsoid
+                csv = std::make_unique<io::TableWriter>(
+                    open ? open(csv_name) : csv_text, io::Format::Csv,
+                    std::vector<std::string>{
+                        "eou " + in.version + " report: every station of " + in.surveys[s].file +
+                            ", " + in.models[0].label(),
+                        "sigma: " + in.sigma_text,
+                        "units: md, north, east, tvd, sigma_*, horiz_major, horiz_minor "
+                        "in m; inc, azi, horiz_major_azi in deg; cov_* in m2 (1 sigma)"},
+                    cols, wo);
+            }
+            plan.csv = mi == 0 ? csv.get() : nullptr;
+            Run r = run_model(tools, sv, rs, in,
+                              in.designs.empty() ? vertical_design() : in.designs.at(s), plan);
+            if (plan.csv) {
+                plan.csv->finish();
+                if (open)
+                    rep.files.push_back({csv_name, std::string(), true});
+                else
+                    rep.files.push_back({csv_name, csv_text.str()});
+            }
             for (const auto &w : r.warnings)
                 rep.warnings.push_back(w);
             runs[s].push_back(std::move(r));
         }
+    }
 
     // Title block.
     doc.heading(1, in.title);
@@ -164,13 +307,10 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
         std::size_t failed = 0;
         for (std::size_t s = 0; s < in.surveys.size(); ++s) {
             const Run &r = runs[s][0];
-            const StationRow &top = r.rows.front(), &toe = r.rows.back();
+            const StationRow &top = r.first, &toe = r.last;
             const double depth = toe.md - top.md;
             const double offset = std::hypot(toe.north, toe.east);
-            ToleranceCheck check(in.tolerances, in.tolerance_rule,
-                                 in.designs.empty() ? vertical_design() : in.designs.at(s));
-            for (const StationRow &row : r.rows)
-                check.add(row);
+            const ToleranceCheck &check = *r.check;
             std::string hole = in.surveys[s].file;
             for (const auto &[key, v] : in.surveys[s].survey.metadata)
                 if (key == "hole")
@@ -209,8 +349,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             se.color = color(s);
             se.line = false;
             se.markers = true;
-            se.x = {runs[s][0].rows.back().east};
-            se.y = {runs[s][0].rows.back().north};
+            se.x = {runs[s][0].last.east};
+            se.y = {runs[s][0].last.north};
             p.series.push_back(std::move(se));
         }
         svg::Series head;
@@ -330,9 +470,9 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             {"stations", std::to_string(n)},
             {"MD range", fixed(sv.md.front(), 2) + " – " + fixed(sv.md.back(), 2) + " m"},
             {"max inclination", fixed(max_inc / units::kDeg, 3) + " deg"},
-            {"TD position (N, E, TVD)", fixed(r0.rows.back().north, 3) + ", " +
-                                            fixed(r0.rows.back().east, 3) + ", " +
-                                            fixed(r0.rows.back().tvd, 3) + " m"},
+            {"TD position (N, E, TVD)", fixed(r0.last.north, 3) + ", " +
+                                            fixed(r0.last.east, 3) + ", " +
+                                            fixed(r0.last.tvd, 3) + " m"},
             {"azimuth reference", sv.azimuth_reference == AzimuthReference::True   ? "true"
                                   : sv.azimuth_reference == AzimuthReference::Grid ? "grid"
                                                                                    : "magnetic"}};
@@ -341,15 +481,9 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                 rows.push_back({key, v});
         doc.table({"item", "value"}, rows, "Survey summary", "text");
 
-        std::vector<AxisSeries> sig;
         std::vector<ToleranceCheck> checks; // per model
-        for (const auto &r : runs[s]) {
-            sig.push_back(sigmas(r));
-            checks.emplace_back(in.tolerances, in.tolerance_rule,
-                                in.designs.empty() ? vertical_design() : in.designs.at(s));
-            for (const StationRow &row : r.rows)
-                checks.back().add(row);
-        }
+        for (const auto &r : runs[s])
+            checks.push_back(*r.check);
 
         // K-sigma versus MD, models overlaid; tolerance limits dashed.
         struct Q {
@@ -371,24 +505,19 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             p.y.min = 0.0;
             p.bands = leg_bands(in, sv.md.empty() ? 0.0 : sv.md.back());
             for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
-                svg::Series se;
+                svg::Series se = runs[s][mi].sigma[axis_index(q.axis)];
                 se.label = in.models[mi].label();
                 se.color = color(mi);
-                se.x = sig[mi].md;
-                se.y = axis_values(sig[mi], q.axis);
                 p.series.push_back(std::move(se));
             }
             for (std::size_t ti = 0; ti < in.tolerances.size(); ++ti) {
                 const Tolerance &t = in.tolerances[ti];
                 if (t.axis != q.axis)
                     continue;
-                svg::Series lim;
+                svg::Series lim = r0.limits[ti];
                 lim.label = "limit " + t.text;
                 lim.color = "#000000";
                 lim.dashed = true;
-                lim.x = sig[0].md;
-                for (double md : lim.x)
-                    lim.y.push_back(limit_at(t, md));
                 p.series.push_back(std::move(lim));
                 for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
                     const ToleranceCheck::Outcome &oc = checks[mi].outcomes()[ti];
@@ -418,20 +547,16 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             p.y.label = "north (m)";
             p.equal_aspect = true;
             p.height = 560;
-            svg::Series path;
+            svg::Series path = r0.path;
             path.label = "well path";
             path.color = "#000000";
-            for (const StationRow &row : r0.rows) {
-                path.x.push_back(row.east);
-                path.y.push_back(row.north);
-            }
             p.series.push_back(path);
             const std::size_t ne = std::max<std::size_t>(1, std::min(in.ellipses, n - 1));
             for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
                 const Run &r = runs[s][mi];
                 for (std::size_t e = 1; e <= ne; ++e) {
-                    const std::size_t i = (n - 1) * e / ne;
-                    const HorizontalEllipse &he = r.rows[i].k_sigma.horizontal; // K-scaled
+                    const StationRow &at = r.ellipse_rows[e - 1]; // station (n - 1) e / ne
+                    const HorizontalEllipse &he = at.k_sigma.horizontal; // K-scaled
                     svg::Series el;
                     el.label = e == ne ? in.models[mi].label() + " ellipses" : "";
                     el.color = color(mi);
@@ -439,8 +564,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                     for (int t = 0; t <= 72; ++t) {
                         const double th = 2 * units::kPi * t / 72.0;
                         const double a = he.major * std::cos(th), b = he.minor * std::sin(th);
-                        el.y.push_back(r.rows[i].north + a * ca - b * sa);
-                        el.x.push_back(r.rows[i].east + a * sa + b * ca);
+                        el.y.push_back(at.north + a * ca - b * sa);
+                        el.x.push_back(at.east + a * sa + b * ca);
                     }
                     p.series.push_back(std::move(el));
                 }
@@ -452,9 +577,8 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
 
         // Vertical section along the azimuth of TD (north when TD is on the vertical).
         if (!in.site) {
-            const double tn = r0.rows.back().north, te = r0.rows.back().east;
+            const double tn = r0.last.north, te = r0.last.east;
             const double vs_az = (std::hypot(tn, te) > 1e-9) ? std::atan2(te, tn) : 0.0;
-            const double un = std::cos(vs_az), ue = std::sin(vs_az);
             svg::Plot p;
             p.title = "Vertical section at " + fixed(vs_az / units::kDeg, 1) + " deg — " + sname;
             p.x.label = "vertical section displacement (m)";
@@ -463,25 +587,13 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             p.height = 520;
             for (std::size_t mi = 0; mi < in.models.size(); ++mi) {
                 const Run &r = runs[s][mi];
-                svg::Series c, lo, hi;
+                // Drawn along (cos, sin) of vs_az, the direction run_model was given.
+                svg::Series c = r.section[0], lo = r.section[1], hi = r.section[2];
                 c.label = mi == 0 ? "well path" : "";
                 c.color = "#000000";
                 lo.label = in.models[mi].label() + " ±" + ks + " (section direction)";
                 lo.color = hi.color = color(mi);
                 lo.dashed = hi.dashed = true;
-                for (const StationRow &row : r.rows) {
-                    const Cov6 &cv = row.cov;
-                    // K sigma of the projection on the section direction (not an axis sigma).
-                    const double var = un * un * cv.nn + ue * ue * cv.ee + 2 * un * ue * cv.ne;
-                    const double d = un * row.north + ue * row.east;
-                    const double w = k * std::sqrt(std::max(var, 0.0));
-                    c.x.push_back(d);
-                    c.y.push_back(row.tvd);
-                    lo.x.push_back(d - w);
-                    hi.x.push_back(d + w);
-                    lo.y.push_back(row.tvd);
-                    hi.y.push_back(row.tvd);
-                }
                 if (mi == 0)
                     p.series.push_back(std::move(c));
                 p.series.push_back(std::move(lo));
@@ -528,7 +640,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             doc.heading(3, "Error budget at TD (MD " + fixed(sv.md.back(), 2) + " m)");
         for (std::size_t mi = 0; mi < in.models.size() && !in.site; ++mi) {
             const Run &r = runs[s][mi];
-            const StationRow &td = r.rows.back();
+            const StationRow &td = r.last;
             const Cov6 tot = td.cov;
             std::vector<std::vector<std::string>> brows;
             const int top = 5;
@@ -569,15 +681,13 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             doc.heading(3, "Station table, " + in.models[0].label() + ", " + ks);
             // Bounded: past kMaxStationRows stations the table lists every step-th station
             // and TD, and says so (the full table is `eou run` on the same inputs).
-            const std::size_t rows_n = r0.rows.size();
+            const std::size_t rows_n = n;
             const std::size_t step =
                 rows_n <= kMaxStationRows
                     ? 1
                     : (rows_n + kMaxStationRows - 2) / (kMaxStationRows - 1);
             std::vector<std::vector<std::string>> srows;
-            for (std::size_t i = 0; i < rows_n; ++i) {
-                if (i % step != 0 && i + 1 != rows_n) continue;
-                const StationRow &row = r0.rows[i];
+            for (const StationRow &row : r0.table_rows) { // every step-th station and TD
                 const StationUncertainty &u = row.k_sigma;
                 srows.push_back({fixed(row.md, 2), fixed(row.inc / units::kDeg, 3),
                                  fixed(row.azi / units::kDeg, 3), fixed(row.north, 3),
@@ -586,35 +696,10 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
                                  fixed(u.horizontal.major, 4), fixed(u.horizontal.minor, 4),
                                  fixed(u.horizontal.major_azi / units::kDeg, 2)});
             }
-            // Past the bound, every station goes to a CSV beside the report (eou run's columns).
-            std::string csv_name;
-            if (step > 1) {
-                csv_name = stem + "-stations-" + std::to_string(s + 1) + ".csv";
-                std::ostringstream csv;
-                io::TableWriter::Options wo;
-                std::vector<std::string> cols = io::station_columns(false);
-                cols.resize(18); // through horiz_major_azi: the report derives no ellipsoid
-                io::TableWriter w(csv, io::Format::Csv,
-                                  {"eou " + in.version + " report: every station of " + sname +
-                                       ", " + in.models[0].label(),
-                                   "sigma: " + in.sigma_text,
-                                   "units: md, north, east, tvd, sigma_*, horiz_major, horiz_minor "
-                                   "in m; inc, azi, horiz_major_azi in deg; cov_* in m2 (1 sigma)"},
-                                  cols, wo);
-                for (const StationRow &row : r0.rows) {
-                    const StationUncertainty &u = row.k_sigma;
-                    w.begin_row();
-                    for (double v : {row.md, row.inc / units::kDeg, row.azi / units::kDeg,
-                                     row.north, row.east, row.tvd, row.cov.nn, row.cov.ee,
-                                     row.cov.vv, row.cov.ne, row.cov.nv, row.cov.ev, u.sigma_n,
-                                     u.sigma_e, u.sigma_v, u.horizontal.major, u.horizontal.minor,
-                                     u.horizontal.major_azi / units::kDeg})
-                        w.number(v);
-                    w.end_row();
-                }
-                w.finish();
-                rep.files.push_back({csv_name, csv.str()});
-            }
+            // Past the bound, every station went to a CSV beside the report as the rows passed
+            // (run_model).
+            const std::string csv_name =
+                step > 1 ? stem + "-stations-" + std::to_string(s + 1) + ".csv" : std::string();
             doc.table({"MD (m)", "inc (deg)", "azi (deg)", "N (m)", "E (m)", "TVD (m)", "σN (m)",
                        "σE (m)", "σTVD (m)", "major (m)", "minor (m)", "major azi (deg)"},
                       srows, ks + " values; σ columns and semi-axes K-scaled, K = " + num(k, 4) +
@@ -797,7 +882,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
     std::vector<ReportFile> tables = std::move(rep.files);
     rep.files.clear();
     for (auto &f : doc.finish(in.title))
-        rep.files.push_back({std::move(f.name), std::move(f.content)});
+        rep.files.push_back({std::move(f.name), std::move(f.content), false});
     for (auto &f : tables)
         rep.files.push_back(std::move(f));
     return rep;

@@ -15,6 +15,8 @@
 #include "eou/survey.hpp"
 #include "eou/tolerance.hpp"
 
+#include <functional>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,7 +103,14 @@ enum class ReportFormat { Html, Markdown };
 struct ReportFile {
     std::string name; // file name relative to the report's folder
     std::string content;
+    bool streamed = false; // written through the ReportFileOpener as it was made; content empty
 };
+
+// Opens a file beside the report (name relative to the report's folder) for make_report to
+// stream into as it computes: the CSV of every station is written while the rows pass and is
+// never held in memory. The caller keeps the file uncommitted until the report is complete
+// (Report::files names it in its place, streamed) and discards it when make_report throws.
+using ReportFileOpener = std::function<std::ostream &(const std::string &name)>;
 
 struct Report {
     std::vector<ReportFile> files; // [0] the report itself; Markdown: then one SVG per plot
@@ -111,6 +120,8 @@ struct Report {
 
 // `stem`: file name of the report without extension (SVG files are <stem>-<n>.svg). Throws
 // InputError/ModelError/NumericError like `eou run` on bad input.
-Report make_report(const ReportInputs &in, ReportFormat format, const std::string &stem);
+// `open`: where the station CSVs go; empty: they are held in Report::files like the rest.
+Report make_report(const ReportInputs &in, ReportFormat format, const std::string &stem,
+                   const ReportFileOpener &open = {});
 
 } // namespace eou

@@ -146,7 +146,7 @@ std::string tick_label(double v, bool log) {
 std::vector<std::size_t> drawn_points(const Series &s) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     std::vector<std::size_t> out;
-    if (n <= kMaxDrawnPoints) {
+    if (n <= kMaxDrawnPoints || s.decimated) {
         out.resize(n);
         for (std::size_t i = 0; i < n; ++i) out[i] = i;
         return out;
@@ -167,6 +167,57 @@ std::vector<std::size_t> drawn_points(const Series &s) {
     }
     if (out.back() != n - 1) out.push_back(n - 1);
     return out;
+}
+
+Decimator::Decimator(std::size_t n) : n_(n) {
+    const std::size_t keep = n <= kMaxDrawnPoints ? n : 4 * kDecimationRuns + 2;
+    x_.reserve(keep);
+    y_.reserve(keep);
+    run_end_ = n / kDecimationRuns; // end of run 0 (decimated series only)
+}
+
+void Decimator::keep(const Point &p) {
+    x_.push_back(p.x);
+    y_.push_back(p.y);
+    kept_last_ = p.i;
+    any_ = true;
+}
+
+void Decimator::add(double x, double y) {
+    const Point p{next_++, x, y};
+    last_ = p;
+    if (n_ <= kMaxDrawnPoints) {
+        keep(p);
+        return;
+    }
+    if (p.i == 0) keep(p);
+    // The runs of drawn_points(): [n*b/R, n*(b+1)/R).
+    const std::size_t lo = n_ * run_ / kDecimationRuns;
+    if (p.i == lo) {
+        for (Point &e : ext_) e = p;
+    } else {
+        if (p.x < ext_[0].x) ext_[0] = p;
+        if (p.x > ext_[1].x) ext_[1] = p;
+        if (p.y < ext_[2].y) ext_[2] = p;
+        if (p.y > ext_[3].y) ext_[3] = p;
+    }
+    if (p.i + 1 == run_end_) {
+        Point e[4] = {ext_[0], ext_[1], ext_[2], ext_[3]};
+        std::sort(e, e + 4, [](const Point &a, const Point &b) { return a.i < b.i; });
+        for (const Point &q : e)
+            if (q.i > kept_last_) keep(q);
+        ++run_;
+        run_end_ = n_ * (run_ + 1) / kDecimationRuns;
+    }
+}
+
+void Decimator::take(Series &s) {
+    if (n_ > kMaxDrawnPoints && any_ && kept_last_ != n_ - 1) keep(last_);
+    s.x = std::move(x_);
+    s.y = std::move(y_);
+    s.decimated = true;
+    x_.clear();
+    y_.clear();
 }
 
 void write_svg(std::ostream &out, const Plot &p) {

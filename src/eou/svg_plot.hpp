@@ -19,6 +19,9 @@ struct Series {
     bool line = true;
     bool markers = false;
     bool dashed = false;
+    // x and y are already the points to draw (made by a Decimator): drawn all, not decimated
+    // again.
+    bool decimated = false;
 };
 
 // A shaded x range behind the data (e.g. the MD range of a survey-program leg), labelled at
@@ -58,6 +61,31 @@ inline constexpr std::size_t kDecimationRuns = 1000;
 
 // The indices of the points of `s` that are drawn, ascending.
 std::vector<std::size_t> drawn_points(const Series &s);
+
+// drawn_points() computed as the points arrive, for a series of `n` points (known in advance)
+// that is never held whole: add() every point in order, then take() gives a series of the
+// drawn points only, marked `decimated` so that write_svg draws them all. Axis ranges are the
+// same as from every point: each run keeps its extremes, so the series' extremes are kept.
+class Decimator {
+public:
+    explicit Decimator(std::size_t n);
+    void add(double x, double y);
+    // The drawn points into s.x and s.y (s.decimated set); add() must have been called n times.
+    void take(Series &s);
+
+private:
+    struct Point {
+        std::size_t i;
+        double x, y;
+    };
+    void keep(const Point &p);
+    std::size_t n_, next_ = 0, run_ = 0, run_end_ = 0;
+    Point ext_[4]{};          // min x, max x, min y, max y of the current run
+    Point last_{};
+    std::vector<double> x_, y_;
+    std::size_t kept_last_ = 0; // index of the last point kept
+    bool any_ = false;
+};
 
 // Points that cannot be drawn (non-finite, or <= 0 on a log axis) are skipped.
 void write_svg(std::ostream &out, const Plot &plot);

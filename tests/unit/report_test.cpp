@@ -3,6 +3,9 @@
 // section appears for several surveys, tolerances drive the exit code, the small example is a
 // golden file modulo the date, version and source folder, bad inputs exit 2 with no file left.
 #include "eou/svg_plot.hpp"
+#include "eou/io/compass_ipm.hpp"
+#include "eou/io/survey_csv.hpp"
+#include "eou/report.hpp"
 #include "test_util.hpp"
 
 #include "eou/svg_plot.hpp"
@@ -11,7 +14,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -447,6 +453,102 @@ TEST(Report, LargeSurveyGivesABoundedReport) {
             p = e;
         }
     }
+}
+
+// The report streams its rows once and keeps each plotted series as a Decimator reduces it:
+// for series of every length around the bound (and far past it), with plateaus, ties and
+// spikes, the reduced series is exactly the points drawn_points() picks, and the SVG drawn from
+// it is the SVG drawn from every point, byte for byte (axis ranges included).
+TEST(Report, DecimatorGivesTheSvgOfEveryPoint) {
+    std::uint64_t seed = 12345;
+    auto next = [&seed] {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(seed >> 40) / static_cast<double>(1ull << 24);
+    };
+    for (const std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{3999}, std::size_t{4000},
+                                std::size_t{4001}, std::size_t{4002}, std::size_t{5003},
+                                std::size_t{99999}, std::size_t{250007}}) {
+        eou::svg::Series full;
+        double y = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = next();
+            y += r < 0.3 ? 0.0 : r - 0.65;         // plateaus (ties) and a random walk
+            if (i % 9973 == 17) y += 50 * (r - 0.5); // spikes
+            full.x.push_back(i % 3 == 0 ? static_cast<double>(i) : static_cast<double>(i) - 0.5 * r);
+            full.y.push_back(y);
+        }
+        eou::svg::Decimator d(n);
+        for (std::size_t i = 0; i < n; ++i) d.add(full.x[i], full.y[i]);
+        eou::svg::Series reduced;
+        d.take(reduced);
+        const auto idx = eou::svg::drawn_points(full);
+        ASSERT_EQ(reduced.x.size(), idx.size()) << n;
+        ASSERT_EQ(reduced.y.size(), idx.size()) << n;
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+            EXPECT_EQ(reduced.x[k], full.x[idx[k]]) << n << " point " << k;
+            EXPECT_EQ(reduced.y[k], full.y[idx[k]]) << n << " point " << k;
+        }
+        auto svg_of = [](const eou::svg::Series &s) {
+            eou::svg::Plot p;
+            p.title = "t";
+            p.series.push_back(s);
+            eou::svg::Series other; // a second, short series: the ranges come from both
+            other.x = {-3.0, 1.0};
+            other.y = {0.5, -0.25};
+            p.series.push_back(other);
+            std::ostringstream o;
+            eou::svg::write_svg(o, p);
+            return o.str();
+        };
+        EXPECT_TRUE(svg_of(full) == svg_of(reduced)) << n << ": the SVGs differ";
+    }
+}
+
+// Past kMaxStationRows the CSV of every station is streamed into the file the opener gives
+// while the rows pass; it is the same file as the one held in Report::files without an opener,
+// and Report::files names it in the same place.
+TEST(Report, StationCsvStreamedThroughTheOpenerIsTheHeldOne) {
+    const std::string dir = eou::test::temp_dir();
+    eou::test::write_file(dir + "/big.csv", generated_survey(4500));
+    eou::ReportInputs in;
+    eou::ReportModel m;
+    m.model = eou::io::load_model_file(source_path("models/iscwsa-mwd-rev5.yaml"));
+    m.file = "mwd";
+    in.models.push_back(std::move(m));
+    eou::ReportSurvey s;
+    std::ifstream f(dir + "/big.csv");
+    s.survey = eou::io::read_survey_csv(f, dir + "/big.csv").survey;
+    s.file = "big.csv";
+    in.surveys.push_back(std::move(s));
+    in.version = "test";
+    in.date = "D";
+    const eou::Report held = eou::make_report(in, eou::ReportFormat::Markdown, "r");
+    std::vector<std::pair<std::string, std::unique_ptr<std::ostringstream>>> opened;
+    const eou::Report streamed =
+        eou::make_report(in, eou::ReportFormat::Markdown, "r", [&](const std::string &name) -> std::ostream & {
+            opened.emplace_back(name, std::make_unique<std::ostringstream>());
+            return *opened.back().second;
+        });
+    ASSERT_EQ(held.files.size(), streamed.files.size());
+    ASSERT_EQ(opened.size(), 1u);
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < held.files.size(); ++i) {
+        EXPECT_EQ(held.files[i].name, streamed.files[i].name);
+        EXPECT_FALSE(held.files[i].streamed);
+        if (streamed.files[i].streamed) {
+            ++seen;
+            EXPECT_EQ(opened[0].first, streamed.files[i].name);
+            EXPECT_TRUE(held.files[i].content == opened[0].second->str()) << held.files[i].name;
+            EXPECT_EQ(held.files[i].name, "r-stations-1.csv");
+        } else {
+            EXPECT_TRUE(held.files[i].content == streamed.files[i].content) << held.files[i].name;
+        }
+    }
+    EXPECT_EQ(seen, 1u);
+    const std::string csv = opened[0].second->str();
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4500 + 1 + 3)
+        << "rows, the column header, three comment lines";
+    std::filesystem::remove_all(dir);
 }
 
 TEST(Report, PlotDecimationKeepsEveryExtreme) {

@@ -356,6 +356,58 @@ TEST(StreamingCli, MillionStationsRunUnderA64MegabyteLimit) {
 
 namespace {
 
+// eou compare and eou report run their wells chunk by chunk over the survey in memory and keep
+// running maxima, the TD rows and the reduced plot series, not the rows: on 1 M stations both
+// finish under an 80 MB address-space limit (they needed ~105 MB and ~800 MB resident when they
+// held the rows), about 30 B per station above the fixed baseline for the survey's own arrays.
+// The report's CSV of every station is streamed beside it, whole.
+TEST(StreamingCli, MillionStationsCompareAndReportUnderAnEightyMegabyteLimit) {
+    if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
+    const std::string dir = eou::test::temp_dir();
+    std::string text = "# latitude_deg: 50\n# btotal_nT: 50000\n# dip_deg: 70\n"
+                       "# declination_deg: 0\nmd,inc,azi\n";
+    const int n = 1'000'000;
+    text.reserve(static_cast<std::size_t>(n) * 16);
+    for (int k = 0; k < n; ++k) text += std::to_string(k) + (k == 0 ? ",0,0\n" : ",12.5,45\n");
+    const std::string survey = dir + "/big.csv";
+    eou::test::write_file(survey, text);
+    text = std::string();
+    const std::string run = "cd " + std::string(EOU_SOURCE_DIR) + " && EOU_MEMORY_LIMIT=80M " +
+                            EOU_BINARY + " ";
+    int status = std::system((run + "compare -m models/iscwsa-mwd-rev4.yaml -s " + survey +
+                              " -t h=1:10 -j 1 -o " + dir + "/compare.csv 2> " + dir + "/err")
+                                 .c_str());
+    // 0 or 1 (the tolerance's verdict); 2 is the out-of-memory error.
+    EXPECT_TRUE(WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 1)
+        << WEXITSTATUS(status) << ": " << eou::test::read_file(dir + "/err");
+    const auto rows = eou::test::read_csv(dir + "/compare.csv");
+    ASSERT_EQ(rows.rows.size(), 1u);
+    EXPECT_EQ(rows.rows[0][2], "999999") << "td";
+    EXPECT_EQ(rows.rows[0][10], WEXITSTATUS(status) == 0 ? "PASS" : "FAIL");
+    status = std::system((run + "report -m models/iscwsa-mwd-rev4.yaml -s " + survey +
+                          " -t h=1:10 --date D -o " + dir + "/r.html 2> " + dir + "/err")
+                             .c_str());
+    EXPECT_TRUE(WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 1)
+        << WEXITSTATUS(status) << ": " << eou::test::read_file(dir + "/err");
+    const std::string html = eou::test::read_file(dir + "/r.html");
+    EXPECT_NE(html.find("<td>999999.00</td>"), std::string::npos) << "TD row in the table";
+    EXPECT_NE(html.find("one station in 501 of 1000000, and TD"), std::string::npos);
+    std::ifstream csv(dir + "/r-stations-1.csv");
+    std::string line, last;
+    std::size_t lines = 0;
+    while (std::getline(csv, line)) {
+        ++lines;
+        last = line;
+    }
+    EXPECT_EQ(lines, static_cast<std::size_t>(n) + 4) << "every station, three comments, header";
+    EXPECT_EQ(last.rfind("999999,12.5,45,", 0), 0u) << last;
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
+
+namespace {
+
 // eou survey streams too: 1 M raw readings held in memory would need ~100 MB for the readings
 // alone (and several times that for the rows); read and written one station at a time, the
 // conversion and the pipe into eou run both finish under 64 MB each.
