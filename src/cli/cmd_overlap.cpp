@@ -35,7 +35,7 @@ struct OverlapCliOptions {
 // --tolerance: every column judged as `eou compare` judges a survey (run_well's rows through
 // ToleranceCheck); the design of a column is vertical below its head (--spacing or
 // --head-offsets place the design heads; each survey is relative to its own head).
-bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
+bool judge_columns(const OverlapCliOptions &o, Context &ctx, std::vector<std::string> &comments) {
     if (o.tolerances.empty())
         return true;
     std::vector<Tolerance> tol;
@@ -46,7 +46,7 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
     std::string ts;
     for (const auto &t : tol)
         ts += (ts.empty() ? "" : ", ") + t.text;
-    table.comments.push_back("tolerances: " + ts + "; policy: " + policy_description(rule));
+    comments.push_back("tolerances: " + ts + "; policy: " + policy_description(rule));
     bool all = true;
     for (std::size_t i = 0; i < o.in.surveys.size(); ++i) {
         const io::SurveyReadResult read =
@@ -87,7 +87,7 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
         }
         line += "; worst utilisation " + io::number_text(check.worst(), 4) +
                 (w == std::string::npos ? "" : " (" + tol[w].text + ")");
-        table.comments.push_back(line);
+        comments.push_back(line);
     }
     return all;
 }
@@ -95,10 +95,10 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, io::Table &table) {
 int execute(const OverlapCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
     OverlapRun run = run_overlap(o.in, ctx);
-    io::Table table = overlap_table(run);
-    const bool columns_pass = judge_columns(o, ctx, table);
+    std::vector<std::string> comments;
+    const bool columns_pass = judge_columns(o, ctx, comments);
     io::AtomicFile file(o.output, ctx.out);
-    io::write_table(file.stream(), table, format);
+    write_overlap_table(file.stream(), run, format, comments);
     file.commit();
     bool fail = false;
     for (const auto &p : run.pairs)

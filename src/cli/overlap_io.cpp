@@ -11,6 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <ostream>
+#include <variant>
 
 namespace eou::cli {
 
@@ -151,43 +154,56 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
     return run;
 }
 
-io::Table overlap_table(const OverlapRun &run) {
-    io::Table t;
-    t.title = "eou overlap";
-    t.comments = run.header;
-    t.columns = {"pair",
-                 "md",
-                 "planned_distance",
-                 "distance",
-                 "planned_overlap",
-                 "overlap",
-                 "sigma_distance",
-                 "sigma_overlap",
-                 "rel_cov_nn",
-                 "rel_cov_ee",
-                 "rel_cov_ne",
-                 "p_below",
-                 "fail"};
+void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
+                         const std::vector<std::string> &more_comments) {
+    static const std::vector<std::string> columns = {
+        "pair",       "md",         "planned_distance", "distance", "planned_overlap",
+        "overlap",    "sigma_distance", "sigma_overlap", "rel_cov_nn", "rel_cov_ee",
+        "rel_cov_ne", "p_below",    "fail"};
+    const std::string title = "eou overlap";
+    // The cells of one row, as io::write_table would have them from a whole table.
+    std::vector<io::Cell> row;
+    auto cells = [&](const std::string &name, const OverlapRow &r) {
+        row.clear();
+        row.emplace_back(name);
+        for (double v : {r.md, r.planned_distance, r.distance, r.planned_overlap, r.overlap,
+                         r.sigma_distance})
+            row.emplace_back(v);
+        if (r.sigma_overlap)
+            row.emplace_back(*r.sigma_overlap);
+        else
+            row.emplace_back(std::monostate{});
+        for (double v : {r.rel.nn, r.rel.ee, r.rel.ne, r.p_below})
+            row.emplace_back(v);
+        row.emplace_back(static_cast<std::int64_t>(r.p_below > 1.0 - run.options.confidence));
+    };
+    // Nothing is written when a number is not finite (io::write_table's check and message).
+    std::size_t i = 0;
+    for (const auto &p : run.pairs)
+        for (const auto &r : p.rows) {
+            cells(std::string(), r);
+            for (std::size_t j = 0; j < row.size(); ++j)
+                if (const double *v = std::get_if<double>(&row[j]); v && !std::isfinite(*v))
+                    throw NumericError("non-finite value in column '" + columns[j] + "' of row " +
+                                       std::to_string(i + 1) + " of " + title +
+                                       ": an input is outside the range this computation "
+                                       "supports");
+            ++i;
+        }
+    std::vector<std::string> comments = run.header;
+    comments.push_back("sigma_overlap empty where overlap = 0 (first-order sigma undefined)");
+    comments.insert(comments.end(), more_comments.begin(), more_comments.end());
+    io::TableWriter::Options o;
+    o.title = format == io::Format::Csv ? std::string() : title;
+    io::TableWriter w(out, format, comments, columns, o);
     for (const auto &p : run.pairs) {
         const std::string name = std::to_string(p.a + 1) + "-" + std::to_string(p.b + 1);
         for (const auto &r : p.rows) {
-            std::vector<io::Cell> row;
-            row.emplace_back(name);
-            for (double v : {r.md, r.planned_distance, r.distance, r.planned_overlap, r.overlap,
-                             r.sigma_distance})
-                row.emplace_back(v);
-            if (r.sigma_overlap)
-                row.emplace_back(*r.sigma_overlap);
-            else
-                row.emplace_back(std::monostate{});
-            for (double v : {r.rel.nn, r.rel.ee, r.rel.ne, r.p_below})
-                row.emplace_back(v);
-            row.emplace_back(static_cast<std::int64_t>(r.p_below > 1.0 - run.options.confidence));
-            t.rows.push_back(std::move(row));
+            cells(name, r);
+            w.row(row);
         }
     }
-    t.comments.push_back("sigma_overlap empty where overlap = 0 (first-order sigma undefined)");
-    return t;
+    w.finish();
 }
 
 } // namespace eou::cli

@@ -45,8 +45,11 @@ struct OverlapRun {
 // Reads everything and checks every adjacent pair. Throws InputError/ModelError on bad input.
 OverlapRun run_overlap(const OverlapInputs &in, Context &ctx);
 
-// Rows: one per pair and common depth. Verdict lines are appended to the header.
-io::Table overlap_table(const OverlapRun &run);
+// Writes the table: one row per pair and common depth, formatted as they are written (no
+// whole table of cells is built); `more_comments` follow the header's lines. Throws
+// NumericError, before anything is written, when a number is not finite.
+void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
+                         const std::vector<std::string> &more_comments = {});
 
 // "PASS" / "FAIL at MD 7.5 m (P = 0.12 > 0.05)" / "FAIL: never overlaps (planned ...)".
 std::string overlap_verdict(const OverlapRun &run, const OverlapPairResult &p);

@@ -2,6 +2,7 @@
 #include "eou/overlap.hpp"
 
 #include "eou/error.hpp"
+#include "eou/run.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -115,7 +116,11 @@ OverlapColumn make_overlap_column(const WellTools &tools, const Survey &survey,
     RunSettings rs = settings;
     rs.propagation.term_vectors = true;
     rs.ellipsoid = false;
-    WellRun run(tools, survey, rs);
+    // Chunk by chunk over the survey in memory: no whole-survey geometry or positions.
+    if (survey.size() == 0)
+        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
+    SurveyStations stations(survey);
+    WellRun run(tools, stations, rs);
     const std::size_t n = survey.size();
     col.md.resize(n);
     col.north.resize(n);
