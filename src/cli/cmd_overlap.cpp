@@ -94,7 +94,7 @@ bool judge_columns(const OverlapCliOptions &o, Context &ctx, std::vector<std::st
 
 int execute(const OverlapCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
-    OverlapRun run = run_overlap(o.in, ctx);
+    OverlapRun run = run_overlap(o.in, ctx, true); // streamed: the columns are not held
     std::vector<std::string> comments;
     const bool columns_pass = judge_columns(o, ctx, comments);
     io::AtomicFile file(o.output, ctx.out);

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
+#include <memory>
 #include <ostream>
 #include <variant>
 
@@ -24,6 +26,18 @@ std::string num(double v, int digits = 10) { return io::number_text(v, digits); 
 // Column diameters and spacings of soil-mixing walls and secant piles are metres; 100 m keeps
 // every chord and probability finite (1e300m overflowed the chord to inf).
 constexpr RealRange kColumnLength{0, 100, "m"};
+
+const std::vector<std::string> kColumns = {
+    "pair",       "md",         "planned_distance", "distance", "planned_overlap",
+    "overlap",    "sigma_distance", "sigma_overlap", "rel_cov_nn", "rel_cov_ee",
+    "rel_cov_ne", "p_below",    "fail"};
+const std::string kTitle = "eou overlap";
+
+// io::write_table's message for a non-finite cell (column index, 1-based row).
+std::string non_finite_message(std::size_t column, std::size_t row) {
+    return "non-finite value in column '" + kColumns[column] + "' of row " + std::to_string(row) +
+           " of " + kTitle + ": an input is outside the range this computation supports";
+}
 
 } // namespace
 
@@ -58,14 +72,14 @@ std::string overlap_verdict(const OverlapRun &run, const OverlapPairResult &p) {
         return "PASS (max P(overlap < min) = " + num(p.max_p_below, 4) + ")";
     std::string s = "FAIL";
     if (p.never_overlaps)
-        s += ": never overlaps (planned centre distance " + num(p.rows.front().planned_distance) +
+        s += ": never overlaps (planned centre distance " + num(p.planned_distance) +
              " m >= diameter " + num(o.diameter) + " m);";
-    const OverlapRow &r = p.rows[*p.first_fail];
+    const OverlapRow &r = p.first_fail_row;
     return s + " first depth MD " + num(r.md) + " m where P(overlap < " + num(o.min_overlap) +
            " m) = " + num(r.p_below, 4) + " > " + num(1.0 - o.confidence, 4);
 }
 
-OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
+OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
     OverlapRun run;
     if (in.surveys.size() < 2)
         throw Error("--survey: the overlap check needs at least two surveys (columns), got " +
@@ -106,37 +120,91 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
         heads = read_head_offsets(in.head_offsets, in.surveys.size());
     }
 
-    ToolModel model = io::load_model_file(in.model);
+    run.model = std::make_unique<ToolModel>(io::load_model_file(in.model));
+    const ToolModel &model = *run.model;
     for (const auto &w : model.load_warnings)
         ctx.warn(w);
     run.model_name = model.info.short_name;
     const WellParameters cli_params = in.well.parameters();
-    for (std::size_t i = 0; i < in.surveys.size(); ++i) {
-        io::SurveyReadResult read =
-            io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
-        for (const auto &w : read.warnings)
-            ctx.warn(w);
-        RunSettings rs;
-        rs.cli = cli_params;
-        rs.sigma = o.sigma;
-        rs.propagation.time = in.well.time_base();
-        std::vector<std::string> warnings;
-        run.columns.push_back(make_overlap_column(WellTools(model), read.survey, rs, in.surveys[i],
-                                                  heads[i].north, heads[i].east, &warnings));
-        for (const auto &w : warnings)
-            ctx.warn(w);
+    RunSettings rs;
+    rs.cli = cli_params;
+    rs.sigma = o.sigma;
+    rs.propagation.time = in.well.time_base();
+    if (!stream) {
+        for (std::size_t i = 0; i < in.surveys.size(); ++i) {
+            io::SurveyReadResult read =
+                io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
+            for (const auto &w : read.warnings)
+                ctx.warn(w);
+            std::vector<std::string> warnings;
+            run.columns.push_back(make_overlap_column(WellTools(model), read.survey, rs,
+                                                      in.surveys[i], heads[i].north,
+                                                      heads[i].east, &warnings));
+            for (const auto &w : warnings)
+                ctx.warn(w);
+        }
+        for (const auto &c : run.columns.front().global_not_cancelled)
+            ctx.warn("term " + c +
+                     " is global but not one error vector per station (section-split "
+                     "or random walk); treated as independent between columns (conservative)");
+        for (std::size_t i = 0; i + 1 < run.columns.size(); ++i)
+            run.pairs.push_back(
+                check_overlap_pair(run.columns[i], i, run.columns[i + 1], i + 1, o));
+    } else {
+        // Streamed: the surveys are held, not the columns; each pair runs both its columns
+        // block by block (stream_overlap_pair), here to judge it and again when the rows are
+        // written (write_overlap_table). Warnings in the order of the columns, as above.
+        run.tools = std::make_unique<WellTools>(model);
+        std::vector<std::string> not_cancelled;
+        std::size_t rows_before = 0;
+        for (std::size_t i = 0; i < in.surveys.size(); ++i) {
+            io::SurveyReadResult read =
+                io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
+            run.surveys.push_back(std::move(read.survey));
+            run.inputs.push_back({run.tools.get(), nullptr, rs, in.surveys[i], heads[i].north,
+                                  heads[i].east});
+            if (i == 0) {
+                for (const auto &w : read.warnings)
+                    ctx.warn(w);
+                continue;
+            }
+            for (std::size_t k = 0; k < run.inputs.size(); ++k)
+                run.inputs[k].survey = &run.surveys[k];
+            std::vector<std::string> warnings_a, warnings_b;
+            run.p_below.emplace_back();
+            const auto check = [&](const OverlapRow &r) {
+                if (!run.non_finite.empty())
+                    return;
+                const double cells[] = {r.md, r.planned_distance, r.distance, r.planned_overlap,
+                                        r.overlap, r.sigma_distance,
+                                        r.sigma_overlap ? *r.sigma_overlap : 0.0, r.rel.nn,
+                                        r.rel.ee, r.rel.ne, r.p_below};
+                for (std::size_t j = 0; j < std::size(cells) && run.non_finite.empty(); ++j)
+                    if (!std::isfinite(cells[j]))
+                        run.non_finite = non_finite_message(j + 1, rows_before + 1);
+                ++rows_before;
+            };
+            run.pairs.push_back(stream_overlap_pair(run.inputs[i - 1], i - 1, run.inputs[i], i, o,
+                                                    check, run.p_below.back(),
+                                                    i == 1 ? &warnings_a : nullptr, &warnings_b,
+                                                    i == 1 ? &not_cancelled : nullptr));
+            for (const auto &w : warnings_a)
+                ctx.warn(w);
+            for (const auto &w : read.warnings)
+                ctx.warn(w);
+            for (const auto &w : warnings_b)
+                ctx.warn(w);
+        }
+        for (const auto &c : not_cancelled)
+            ctx.warn("term " + c +
+                     " is global but not one error vector per station (section-split "
+                     "or random walk); treated as independent between columns (conservative)");
     }
-    for (const auto &c : run.columns.front().global_not_cancelled)
-        ctx.warn("term " + c +
-                 " is global but not one error vector per station (section-split "
-                 "or random walk); treated as independent between columns (conservative)");
-    for (std::size_t i = 0; i + 1 < run.columns.size(); ++i)
-        run.pairs.push_back(check_overlap_pair(run.columns[i], i, run.columns[i + 1], i + 1, o));
 
     auto &h = run.header;
     h.push_back(std::string("eou ") + EOU_VERSION + " overlap");
     h.push_back("model: " + model.info.short_name + " (id " + model.info.id + ") from " + in.model);
-    for (std::size_t i = 0; i < run.columns.size(); ++i)
+    for (std::size_t i = 0; i < in.surveys.size(); ++i)
         h.push_back("column " + std::to_string(i + 1) + ": " + in.surveys[i] + ", head north " +
                     num(heads[i].north) + " m, east " + num(heads[i].east) + " m");
     h.push_back("geometry: diameter " + num(o.diameter) + " m, min overlap " + num(o.min_overlap) +
@@ -156,11 +224,6 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
 
 void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
                          const std::vector<std::string> &more_comments) {
-    static const std::vector<std::string> columns = {
-        "pair",       "md",         "planned_distance", "distance", "planned_overlap",
-        "overlap",    "sigma_distance", "sigma_overlap", "rel_cov_nn", "rel_cov_ee",
-        "rel_cov_ne", "p_below",    "fail"};
-    const std::string title = "eou overlap";
     // The cells of one row, as io::write_table would have them from a whole table.
     std::vector<io::Cell> row;
     auto cells = [&](const std::string &name, const OverlapRow &r) {
@@ -177,31 +240,41 @@ void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format fo
             row.emplace_back(v);
         row.emplace_back(static_cast<std::int64_t>(r.p_below > 1.0 - run.options.confidence));
     };
+    const bool streamed = !run.inputs.empty();
     // Nothing is written when a number is not finite (io::write_table's check and message).
+    if (streamed && !run.non_finite.empty())
+        throw NumericError(run.non_finite);
     std::size_t i = 0;
     for (const auto &p : run.pairs)
         for (const auto &r : p.rows) {
             cells(std::string(), r);
             for (std::size_t j = 0; j < row.size(); ++j)
                 if (const double *v = std::get_if<double>(&row[j]); v && !std::isfinite(*v))
-                    throw NumericError("non-finite value in column '" + columns[j] + "' of row " +
-                                       std::to_string(i + 1) + " of " + title +
-                                       ": an input is outside the range this computation "
-                                       "supports");
+                    throw NumericError(non_finite_message(j, i + 1));
             ++i;
         }
     std::vector<std::string> comments = run.header;
     comments.push_back("sigma_overlap empty where overlap = 0 (first-order sigma undefined)");
     comments.insert(comments.end(), more_comments.begin(), more_comments.end());
     io::TableWriter::Options o;
-    o.title = format == io::Format::Csv ? std::string() : title;
-    io::TableWriter w(out, format, comments, columns, o);
-    for (const auto &p : run.pairs) {
+    o.title = format == io::Format::Csv ? std::string() : kTitle;
+    io::TableWriter w(out, format, comments, kColumns, o);
+    for (std::size_t k = 0; k < run.pairs.size(); ++k) {
+        const auto &p = run.pairs[k];
         const std::string name = std::to_string(p.a + 1) + "-" + std::to_string(p.b + 1);
-        for (const auto &r : p.rows) {
+        const auto write = [&](const OverlapRow &r) {
             cells(name, r);
             w.row(row);
+        };
+        if (!streamed) {
+            for (const auto &r : p.rows)
+                write(r);
+            continue;
         }
+        // The second pass over the pair: the same rows, p_below from the first.
+        std::vector<double> p_below = run.p_below[k];
+        stream_overlap_pair(run.inputs[k], p.a, run.inputs[k + 1], p.b, run.options, write,
+                            p_below);
     }
     w.finish();
 }

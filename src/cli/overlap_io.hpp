@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,14 +37,25 @@ using io::read_head_offsets;
 
 struct OverlapRun {
     OverlapOptions options;
-    std::vector<OverlapColumn> columns;
-    std::vector<OverlapPairResult> pairs;
+    std::vector<OverlapColumn> columns;   // held (not streamed)
+    std::vector<OverlapPairResult> pairs; // rows held only when not streamed
+    // Streamed: the model, the surveys and each column's inputs, kept for the second pass of
+    // write_overlap_table; each pair's p_below by row (8 B per common depth); the message of the
+    // first non-finite cell, thrown before anything is written.
+    std::unique_ptr<ToolModel> model;
+    std::unique_ptr<WellTools> tools;
+    std::vector<Survey> surveys;
+    std::vector<OverlapColumnInput> inputs;
+    std::vector<std::vector<double>> p_below;
+    std::string non_finite;
     std::vector<std::string> header; // version, model, surveys, geometry, sigma, units
     std::string model_name;
 };
 
 // Reads everything and checks every adjacent pair. Throws InputError/ModelError on bad input.
-OverlapRun run_overlap(const OverlapInputs &in, Context &ctx);
+// `stream`: the columns are not held, only the surveys (stream_overlap_pair, overlap.hpp), and
+// pairs have no rows; write_overlap_table computes them again as it writes (same bytes).
+OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream = false);
 
 // Writes the table: one row per pair and common depth, formatted as they are written (no
 // whole table of cells is built); `more_comments` follow the header's lines. Throws

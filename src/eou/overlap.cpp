@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <optional>
 #include <utility>
 
 namespace eou {
@@ -183,19 +185,150 @@ Cov2 relative_covariance(const OverlapColumn &a, std::size_t ia, const OverlapCo
     return c;
 }
 
-OverlapPairResult check_overlap_pair(const OverlapColumn &a, std::size_t a_index,
-                                     const OverlapColumn &b, std::size_t b_index,
-                                     const OverlapOptions &o) {
+namespace {
+
+constexpr double kMdMatch = 1e-3; // m: stations closer than 1 mm are the same depth
+
+// The row of stations ia of a and ib of b (a common depth); p_below from `p_given` when set.
+OverlapRow pair_row(const OverlapColumn &a, std::size_t i, const OverlapColumn &b, std::size_t j,
+                    double planned, const OverlapOptions &o, double d_max, const double *p_given) {
+    OverlapRow r;
+    r.md = a.md[i];
+    r.planned_distance = planned;
+    const double dn = b.north[j] - a.north[i], de = b.east[j] - a.east[i];
+    r.distance = std::hypot(dn, de);
+    r.planned_overlap = chord_width(planned, o.diameter);
+    r.overlap = chord_width(r.distance, o.diameter);
+    r.rel = relative_covariance(a, i, b, j);
+    double var_d;
+    if (r.distance > 0) {
+        const double un = dn / r.distance, ue = de / r.distance;
+        var_d = un * un * r.rel.nn + ue * ue * r.rel.ee + 2.0 * un * ue * r.rel.ne;
+    } else {
+        var_d = 0.5 * (r.rel.nn + r.rel.ee);
+    }
+    const double sd = std::sqrt(std::max(var_d, 0.0));
+    r.sigma_distance = o.sigma * sd;
+    if (r.overlap > 0)
+        r.sigma_overlap = o.sigma * (r.distance / r.overlap) * sd;
+    r.p_below = p_given ? *p_given : probability_outside_disc(dn, de, r.rel, d_max);
+    return r;
+}
+
+OverlapPairResult start_pair(const OverlapColumn &a, std::size_t a_index, const OverlapColumn &b,
+                             std::size_t b_index, const OverlapOptions &o) {
     OverlapPairResult res;
     res.a = a_index;
     res.b = b_index;
-    const double planned = std::hypot(b.head_north - a.head_north, b.head_east - a.head_east);
-    res.never_overlaps = !(planned < o.diameter);
-    const double d_max = max_centre_distance(o.diameter, o.min_overlap);
-    const double limit = 1.0 - o.confidence;
-    constexpr double kMdMatch = 1e-3; // m: stations closer than 1 mm are the same depth
-    std::size_t i = 0, j = 0;
+    res.planned_distance = std::hypot(b.head_north - a.head_north, b.head_east - a.head_east);
+    res.never_overlaps = !(res.planned_distance < o.diameter);
     res.min_overlap_seen = o.diameter;
+    return res;
+}
+
+void fold(OverlapPairResult &res, const OverlapRow &r, const OverlapOptions &o) {
+    if (r.p_below > 1.0 - o.confidence && !res.first_fail) {
+        res.first_fail = res.row_count;
+        res.first_fail_row = r;
+    }
+    res.max_p_below = std::max(res.max_p_below, r.p_below);
+    res.min_overlap_seen = std::min(res.min_overlap_seen, r.overlap);
+    ++res.row_count;
+}
+
+void finish_pair(OverlapPairResult &res, const OverlapColumn &a, const OverlapColumn &b) {
+    if (res.row_count == 0)
+        throw InputError({b.name, 0, 0, "md"},
+                         "no measured depth in common with " + a.name +
+                             "; the overlap check needs stations at the same depths (within 1 mm)");
+    res.pass = !res.first_fail;
+}
+
+// A column as its WellRun's blocks come: `col` holds the current block's stations (what
+// make_overlap_column stores for them, block-relative indices), `at` the next one to use.
+class ColumnBlocks {
+public:
+    explicit ColumnBlocks(const OverlapColumnInput &in)
+        : settings_(in.settings), stations_(*in.survey) {
+        if (in.survey->size() == 0)
+            throw InputError({in.survey->source, 0, 0, ""}, "the survey has no stations");
+        settings_.propagation.term_vectors = true;
+        settings_.ellipsoid = false;
+        run_.emplace(*in.tools, stations_, settings_);
+        col.name = in.name;
+        col.head_north = in.head_north;
+        col.head_east = in.head_east;
+        for (std::size_t t = 0; t < run_->terms().size(); ++t) {
+            const ErrorTerm &term = *run_->terms()[t];
+            if (term.propagation != Propagation::Global)
+                continue;
+            if (run_->has_term_vector(t)) {
+                g_index_.push_back(t);
+                col.global_codes.push_back(term.code);
+            } else {
+                col.global_not_cancelled.push_back(term.code);
+            }
+        }
+        col.global_n.resize(g_index_.size());
+        col.global_e.resize(g_index_.size());
+    }
+    // The next station at `at`, reading the next block when this one is used up; false at the end.
+    bool ready() {
+        while (at == col.md.size()) {
+            if (ended_ || !run_->next(b_)) {
+                ended_ = true;
+                return false;
+            }
+            const std::size_t n = b_.rows.size();
+            col.md.resize(n);
+            col.north.resize(n);
+            col.east.resize(n);
+            col.total.resize(n);
+            for (std::size_t j = 0; j < n; ++j) {
+                const StationRow &r = b_.rows[j];
+                col.md[j] = r.md;
+                col.north[j] = col.head_north + r.north;
+                col.east[j] = col.head_east + r.east;
+                col.total[j] = {r.cov.nn, r.cov.ee, r.cov.ne};
+            }
+            for (std::size_t g = 0; g < g_index_.size(); ++g) {
+                const double *gn = b_.raw.term_vector[g_index_[g]][0];
+                const double *ge = b_.raw.term_vector[g_index_[g]][1];
+                col.global_n[g].assign(gn, gn + n);
+                col.global_e[g].assign(ge, ge + n);
+            }
+            at = 0;
+        }
+        return true;
+    }
+    // Runs to the end (the warnings and errors of the stations past the last common depth).
+    void drain() {
+        at = col.md.size();
+        while (ready())
+            at = col.md.size();
+    }
+    const std::vector<std::string> &warnings() const { return run_->warnings(); }
+
+    OverlapColumn col;
+    std::size_t at = 0;
+
+private:
+    RunSettings settings_;
+    SurveyStations stations_;
+    std::optional<WellRun> run_;
+    WellRun::Block b_;
+    std::vector<std::size_t> g_index_;
+    bool ended_ = false;
+};
+
+} // namespace
+
+OverlapPairResult check_overlap_pair(const OverlapColumn &a, std::size_t a_index,
+                                     const OverlapColumn &b, std::size_t b_index,
+                                     const OverlapOptions &o) {
+    OverlapPairResult res = start_pair(a, a_index, b, b_index, o);
+    const double d_max = max_centre_distance(o.diameter, o.min_overlap);
+    std::size_t i = 0, j = 0;
     while (i < a.md.size() && j < b.md.size()) {
         if (a.md[i] < b.md[j] - kMdMatch) {
             ++i;
@@ -205,39 +338,65 @@ OverlapPairResult check_overlap_pair(const OverlapColumn &a, std::size_t a_index
             ++j;
             continue;
         }
-        OverlapRow r;
-        r.md = a.md[i];
-        r.planned_distance = planned;
-        const double dn = b.north[j] - a.north[i], de = b.east[j] - a.east[i];
-        r.distance = std::hypot(dn, de);
-        r.planned_overlap = chord_width(planned, o.diameter);
-        r.overlap = chord_width(r.distance, o.diameter);
-        r.rel = relative_covariance(a, i, b, j);
-        double var_d;
-        if (r.distance > 0) {
-            const double un = dn / r.distance, ue = de / r.distance;
-            var_d = un * un * r.rel.nn + ue * ue * r.rel.ee + 2.0 * un * ue * r.rel.ne;
-        } else {
-            var_d = 0.5 * (r.rel.nn + r.rel.ee);
-        }
-        const double sd = std::sqrt(std::max(var_d, 0.0));
-        r.sigma_distance = o.sigma * sd;
-        if (r.overlap > 0)
-            r.sigma_overlap = o.sigma * (r.distance / r.overlap) * sd;
-        r.p_below = probability_outside_disc(dn, de, r.rel, d_max);
-        if (r.p_below > limit && !res.first_fail)
-            res.first_fail = res.rows.size();
-        res.max_p_below = std::max(res.max_p_below, r.p_below);
-        res.min_overlap_seen = std::min(res.min_overlap_seen, r.overlap);
+        const OverlapRow r = pair_row(a, i, b, j, res.planned_distance, o, d_max, nullptr);
+        fold(res, r, o);
         res.rows.push_back(r);
         ++i;
         ++j;
     }
-    if (res.rows.empty())
-        throw InputError({b.name, 0, 0, "md"},
-                         "no measured depth in common with " + a.name +
-                             "; the overlap check needs stations at the same depths (within 1 mm)");
-    res.pass = !res.first_fail;
+    finish_pair(res, a, b);
+    return res;
+}
+
+OverlapPairResult stream_overlap_pair(const OverlapColumnInput &ain, std::size_t a_index,
+                                      const OverlapColumnInput &bin, std::size_t b_index,
+                                      const OverlapOptions &o,
+                                      const std::function<void(const OverlapRow &)> &row,
+                                      std::vector<double> &p_below,
+                                      std::vector<std::string> *warnings_a,
+                                      std::vector<std::string> *warnings_b,
+                                      std::vector<std::string> *not_cancelled_a) {
+    ColumnBlocks a(ain);
+    ColumnBlocks b(bin);
+    if (not_cancelled_a)
+        *not_cancelled_a = a.col.global_not_cancelled;
+    OverlapPairResult res = start_pair(a.col, a_index, b.col, b_index, o);
+    const double d_max = max_centre_distance(o.diameter, o.min_overlap);
+    const bool given = !p_below.empty();
+    if (!given)
+        p_below.reserve(std::min(ain.survey->size(), bin.survey->size()));
+    while (a.ready() && b.ready()) {
+        const std::size_t i = a.at, j = b.at;
+        if (a.col.md[i] < b.col.md[j] - kMdMatch) {
+            ++a.at;
+            continue;
+        }
+        if (b.col.md[j] < a.col.md[i] - kMdMatch) {
+            ++b.at;
+            continue;
+        }
+        const double *p = nullptr;
+        if (given) {
+            if (res.row_count >= p_below.size())
+                throw InternalError("stream_overlap_pair: more rows than the first pass gave");
+            p = &p_below[res.row_count];
+        }
+        const OverlapRow r = pair_row(a.col, i, b.col, j, res.planned_distance, o, d_max, p);
+        if (!given)
+            p_below.push_back(r.p_below);
+        fold(res, r, o);
+        if (row)
+            row(r);
+        ++a.at;
+        ++b.at;
+    }
+    a.drain();
+    b.drain();
+    if (warnings_a)
+        *warnings_a = a.warnings();
+    if (warnings_b)
+        *warnings_b = b.warnings();
+    finish_pair(res, a.col, b.col);
     return res;
 }
 

@@ -18,6 +18,7 @@
 #include "eou/run.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,8 +90,11 @@ struct OverlapRow {
 
 struct OverlapPairResult {
     std::size_t a = 0, b = 0; // column indices
-    std::vector<OverlapRow> rows;
+    std::vector<OverlapRow> rows;          // empty from stream_overlap_pair
     std::optional<std::size_t> first_fail; // row index of the first p_below > 1 − confidence
+    OverlapRow first_fail_row;             // that row (when first_fail)
+    std::size_t row_count = 0;             // rows (common depths)
+    double planned_distance = 0;           // m, head to head
     double max_p_below = 0;
     double min_overlap_seen = 0; // m, smallest measured overlap
     bool never_overlaps = false; // planned distance >= diameter
@@ -102,5 +106,31 @@ struct OverlapPairResult {
 OverlapPairResult check_overlap_pair(const OverlapColumn &a, std::size_t ia_index,
                                      const OverlapColumn &b, std::size_t ib_index,
                                      const OverlapOptions &options);
+
+// One column of stream_overlap_pair: its tools (not owned) along its survey (in memory, not
+// owned), what make_overlap_column takes.
+struct OverlapColumnInput {
+    const WellTools *tools = nullptr;
+    const Survey *survey = nullptr;
+    RunSettings settings;
+    std::string name;
+    double head_north = 0, head_east = 0; // m
+};
+
+// check_overlap_pair over make_overlap_column's columns without holding them: both columns run
+// block by block (WellRun over SurveyStations) and are merged on MD as the blocks come; each row
+// goes to `row` (when set) and none is kept (result.rows empty; first_fail_row, row_count set).
+// The rows are bit-identical to check_overlap_pair's. `p_below` empty: filled with every row's
+// p_below; given (a second pass over the same inputs): p_below taken from it, not integrated
+// again. Both columns run to their end (their warnings complete, into warnings_a/_b when set;
+// the G terms not cancelled into not_cancelled_a). Throws what those functions throw.
+OverlapPairResult stream_overlap_pair(const OverlapColumnInput &a, std::size_t a_index,
+                                      const OverlapColumnInput &b, std::size_t b_index,
+                                      const OverlapOptions &options,
+                                      const std::function<void(const OverlapRow &)> &row,
+                                      std::vector<double> &p_below,
+                                      std::vector<std::string> *warnings_a = nullptr,
+                                      std::vector<std::string> *warnings_b = nullptr,
+                                      std::vector<std::string> *not_cancelled_a = nullptr);
 
 } // namespace eou

@@ -408,6 +408,41 @@ TEST(StreamingCli, MillionStationsCompareAndReportUnderAnEightyMegabyteLimit) {
 
 namespace {
 
+// eou overlap holds the surveys of its columns and one p_below per common depth, not the
+// columns (positions, covariances, G-term vectors) or the rows: each pair runs both columns
+// block by block, once to judge it and once to write its rows. Two columns of 300,000 stations
+// finish under an 80 MB limit (about 45 MB resident; they needed ~350 MB when the columns, rows
+// and the whole table of cells were held, and failed under 96 MB), every row written.
+TEST(StreamingCli, OverlapOfTwo300kStationColumnsUnderAnEightyMegabyteLimit) {
+    if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
+    const std::string dir = eou::test::temp_dir();
+    std::string text = "# latitude_deg: 60\n# btotal_nT: 50000\n# dip_deg: 72\n"
+                       "# declination_deg: -4\nmd,inc,azi\n";
+    const int n = 300'000;
+    text.reserve(static_cast<std::size_t>(n) * 16);
+    for (int k = 0; k < n; ++k)
+        text += std::to_string(10 * k) + (k == 0 ? ",0,0\n" : ",0.5,45\n");
+    const std::string survey = dir + "/col.csv";
+    eou::test::write_file(survey, text);
+    text = std::string();
+    const std::string cmd = "cd " + std::string(EOU_SOURCE_DIR) + " && EOU_MEMORY_LIMIT=80M " +
+                            EOU_BINARY + " overlap -m models/iscwsa-mwd-rev5.yaml -s " +
+                            survey + " -s " + survey + " --spacing 0.5m --diameter 0.88m "
+                            "--min-overlap 0.1m -o " + dir + "/overlap.csv 2> " + dir + "/err";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 1)
+        << WEXITSTATUS(status) << ": " << eou::test::read_file(dir + "/err");
+    const auto table = eou::test::read_csv(dir + "/overlap.csv");
+    ASSERT_EQ(table.rows.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(table.rows.back()[0], "1-2");
+    EXPECT_EQ(table.rows.back()[1], "2999990");
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
+
+namespace {
+
 // eou survey streams too: 1 M raw readings held in memory would need ~100 MB for the readings
 // alone (and several times that for the rows); read and written one station at a time, the
 // conversion and the pipe into eou run both finish under 64 MB each.
