@@ -213,14 +213,16 @@ std::vector<std::string> files_in(const std::string &dir) {
 }
 
 constexpr std::size_t kBigStations =
-    1'000'000; // 14 MB of CSV; compare needs ~95 MB resident, ~105 MB of address space
+    1'000'000; // 14 MB of CSV; compare runs it chunk by chunk but holds the survey (~49 MB resident)
+// Larger than a 64 MB limit even for the survey alone (md, inc, azi, line: 28 B a station).
+constexpr std::size_t kHugeStations = 3'000'000;
 constexpr const char *kSmallLimit = "64M";
 
 TEST(MemoryLimit, CompareOnASurveyLargerThanTheLimitExits2WithoutOutput) {
     if (eou::cli::kAddressSanitizer)
         GTEST_SKIP() << "no memory limit under AddressSanitizer";
     const std::string dir = temp_dir();
-    const std::string survey = big_survey(dir, kBigStations);
+    const std::string survey = big_survey(dir, kHugeStations);
     const std::string out = dir + "/compare.csv";
     EnvVar env("EOU_MEMORY_LIMIT", kSmallLimit);
     const auto r =

@@ -330,8 +330,9 @@ TEST(StreamingCli, ErrorAfterFirstChunkLeavesNoFile) {
 namespace {
 
 // Bounded memory, shown with the CLI's own address-space limit (EOU_MEMORY_LIMIT): 1 M
-// stations would need ~90 MB held in memory (the same survey makes 'eou compare' fail under
-// this limit, memory_limit_test.cpp); streamed, 'eou run' finishes under 64 MB.
+// stations would need ~90 MB held in memory (a 3 M-station survey makes 'eou compare', which
+// holds its surveys, fail under this limit, memory_limit_test.cpp); streamed, 'eou run'
+// finishes under 64 MB.
 TEST(StreamingCli, MillionStationsRunUnderA64MegabyteLimit) {
     if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
     const std::string dir = eou::test::temp_dir();
