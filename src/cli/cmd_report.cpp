@@ -224,10 +224,29 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         oi.model = o.models.front();
         oi.sigma = o.sigma;
         oi.well = o.well;
-        OverlapRun run = run_overlap(oi, ctx);
+        // Streamed: the columns are not held; each pair's plotted series are reduced as its rows
+        // pass again (svg::Decimator, the points the plot draws).
+        OverlapRun run = run_overlap(oi, ctx, true);
         ReportOverlap ro;
         ro.column_names = o.surveys;
         ro.pairs = run.pairs;
+        for (std::size_t k = 0; k < run.pairs.size(); ++k) {
+            svg::Decimator w(run.pairs[k].row_count), p(run.pairs[k].row_count);
+            std::pair<double, double> range{0.0, 0.0};
+            bool first = true;
+            for_each_overlap_row(run, k, [&](const OverlapRow &r) {
+                w.add(r.md, r.overlap);
+                p.add(r.md, r.p_below);
+                if (first) range.first = r.md;
+                first = false;
+                range.second = r.md;
+            });
+            ro.width.emplace_back();
+            ro.probability.emplace_back();
+            w.take(ro.width.back());
+            p.take(ro.probability.back());
+            ro.md_range.push_back(range);
+        }
         for (const auto &p : run.pairs)
             ro.verdicts.push_back(overlap_verdict(run, p));
         ro.header.assign(run.header.begin() + 1, run.header.end()); // without the tool line

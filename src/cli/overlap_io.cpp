@@ -222,6 +222,15 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
     return run;
 }
 
+void for_each_overlap_row(const OverlapRun &run, std::size_t k,
+                          const std::function<void(const OverlapRow &)> &row) {
+    // The second pass over the pair: the same rows, p_below from the first.
+    std::vector<double> p_below = run.p_below.at(k);
+    const OverlapPairResult &p = run.pairs.at(k);
+    stream_overlap_pair(run.inputs.at(k), p.a, run.inputs.at(k + 1), p.b, run.options, row,
+                        p_below);
+}
+
 void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
                          const std::vector<std::string> &more_comments) {
     // The cells of one row, as io::write_table would have them from a whole table.
@@ -271,10 +280,7 @@ void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format fo
                 write(r);
             continue;
         }
-        // The second pass over the pair: the same rows, p_below from the first.
-        std::vector<double> p_below = run.p_below[k];
-        stream_overlap_pair(run.inputs[k], p.a, run.inputs[k + 1], p.b, run.options, write,
-                            p_below);
+        for_each_overlap_row(run, k, write);
     }
     w.finish();
 }

@@ -63,6 +63,10 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream = fals
 void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
                          const std::vector<std::string> &more_comments = {});
 
+// The rows of pair k of a streamed run, computed again in order (p_below from the first pass).
+void for_each_overlap_row(const OverlapRun &run, std::size_t k,
+                          const std::function<void(const OverlapRow &)> &row);
+
 // "PASS" / "FAIL at MD 7.5 m (P = 0.12 > 0.05)" / "FAIL: never overlaps (planned ...)".
 std::string overlap_verdict(const OverlapRun &run, const OverlapPairResult &p);
 

@@ -722,7 +722,7 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             rows.push_back({std::to_string(p.a + 1) + "-" + std::to_string(p.b + 1),
                             ov.column_names[p.a] + " / " + ov.column_names[p.b],
                             fixed(p.min_overlap_seen, 3), num(p.max_p_below, 4),
-                            p.first_fail ? fixed(p.rows[*p.first_fail].md, 2) : "—",
+                            p.first_fail ? fixed(p.first_fail_row.md, 2) : "—",
                             p.pass ? "PASS" : "FAIL"});
         }
         doc.table({"pair", "columns", "min overlap (m)", "max P(overlap < min)",
@@ -743,6 +743,13 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             svg::Series w, pr;
             w.label = pr.label = "pair " + std::to_string(p.a + 1) + "-" + std::to_string(p.b + 1);
             w.color = pr.color = color(i);
+            if (i < ov.width.size()) { // reduced as the rows streamed
+                w.x = ov.width[i].x;
+                w.y = ov.width[i].y;
+                pr.x = ov.probability[i].x;
+                pr.y = ov.probability[i].y;
+                w.decimated = pr.decimated = true;
+            }
             for (const auto &r : p.rows) {
                 w.x.push_back(r.md);
                 w.y.push_back(r.overlap);
@@ -752,12 +759,14 @@ Report make_report(const ReportInputs &in, ReportFormat format, const std::strin
             pw.series.push_back(std::move(w));
             pp.series.push_back(std::move(pr));
         }
-        if (!ov.pairs.empty() && !ov.pairs[0].rows.empty()) {
+        if (!ov.pairs.empty() && (!ov.pairs[0].rows.empty() || !ov.md_range.empty())) {
             svg::Series lim;
             lim.label = "min overlap";
             lim.color = "#000000";
             lim.dashed = true;
-            lim.x = {ov.pairs[0].rows.front().md, ov.pairs[0].rows.back().md};
+            lim.x = ov.md_range.empty()
+                        ? std::vector<double>{ov.pairs[0].rows.front().md, ov.pairs[0].rows.back().md}
+                        : std::vector<double>{ov.md_range[0].first, ov.md_range[0].second};
             lim.y = {ov.options.min_overlap, ov.options.min_overlap};
             pw.series.push_back(lim);
             lim.label = "1 − confidence";

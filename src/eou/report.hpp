@@ -13,6 +13,7 @@
 #include "eou/overlap.hpp"
 #include "eou/propagate.hpp"
 #include "eou/survey.hpp"
+#include "eou/svg_plot.hpp"
 #include "eou/tolerance.hpp"
 
 #include <functional>
@@ -48,6 +49,11 @@ struct ReportOverlap {
     std::vector<std::string> verdicts; // one per pair
     std::vector<std::string> header;   // the `eou overlap` header lines
     OverlapOptions options;
+    // Pairs judged without their rows (stream_overlap_pair): per pair, the overlap width and
+    // P(overlap < min) versus MD as svg::Decimator reduced them, and the first and last common
+    // MD; drawn instead of the rows. Empty: the pairs' rows are drawn.
+    std::vector<svg::Series> width, probability;
+    std::vector<std::pair<double, double>> md_range;
 };
 
 // The anti-collision section (`eou report --offset`): the result of `eou clearance` (the same
