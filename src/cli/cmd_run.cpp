@@ -76,43 +76,6 @@ private:
     Progress& bar_;
 };
 
-// A whole survey in memory as the façade's station source (a sidetrack combined with its parent).
-class MemoryStations : public StationSource {
-public:
-    explicit MemoryStations(const Survey& s) : s_(s) {
-        head_ = s;
-        for (auto* v : {&head_.md, &head_.inc, &head_.azi, &head_.tvd, &head_.time_s}) v->clear();
-        head_.line.clear();
-        head_.leg.clear();
-    }
-    const Survey& header() const override { return head_; }
-    std::size_t read(Survey& chunk, std::size_t max) override {
-        const std::size_t n = std::min(max, s_.size() - next_);
-        auto take = [&](std::vector<double>& d, const std::vector<double>& src) {
-            if (!src.empty()) d.insert(d.end(), src.begin() + static_cast<long>(next_),
-                                       src.begin() + static_cast<long>(next_ + n));
-        };
-        take(chunk.md, s_.md);
-        take(chunk.inc, s_.inc);
-        take(chunk.azi, s_.azi);
-        take(chunk.tvd, s_.tvd);
-        take(chunk.time_s, s_.time_s);
-        if (!s_.leg.empty())
-            chunk.leg.insert(chunk.leg.end(), s_.leg.begin() + static_cast<long>(next_),
-                             s_.leg.begin() + static_cast<long>(next_ + n));
-        chunk.line.insert(chunk.line.end(), s_.line.begin() + static_cast<long>(next_),
-                          s_.line.begin() + static_cast<long>(next_ + n));
-        next_ += n;
-        return n;
-    }
-    bool done() const override { return next_ >= s_.size(); }
-
-private:
-    const Survey& s_;
-    Survey head_;
-    std::size_t next_ = 0;
-};
-
 // The legs of a resolved sidetrack with the model file of each, for the header.
 LoadedTools sidetrack_header_tools(const LoadedSidetrack& side, const ProgramSpec& spec) {
     LoadedTools t;
@@ -470,8 +433,8 @@ int execute(const RunOptions& o, Context& ctx) {
     Progress bar(ctx.err, "stations"); // long surveys only: drawn from the second chunk on
     progress = &bar;
     std::unique_ptr<StationSource> stations;
-    if (sidetrack) stations = std::make_unique<MemoryStations>(survey);
-    else if (whole) stations = std::make_unique<MemoryStations>(*whole);
+    if (sidetrack) stations = std::make_unique<SurveyStations>(survey);
+    else if (whole) stations = std::make_unique<SurveyStations>(*whole);
     else if (follow) stations = std::make_unique<FollowedStations>(*reader, *input);
     else stations = std::make_unique<CsvStations>(*source, bar);
     RunSettings rs;
