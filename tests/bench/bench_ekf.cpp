@@ -10,12 +10,9 @@
 
 namespace {
 
-// The repository root from this file's path (CMake compiles it by absolute path).
-std::string repo_file(const std::string &rel) {
-    std::string here = __FILE__;
-    const auto pos = here.rfind("/tests/bench/");
-    return (pos == std::string::npos ? std::string(".") : here.substr(0, pos)) + "/" + rel;
-}
+// A file of the repository (EOU_BENCH_SOURCE_DIR, set by CMake: __FILE__ is relative when the
+// build goes through ccache with CCACHE_BASEDIR).
+std::string repo_file(const std::string &rel) { return std::string(EOU_BENCH_SOURCE_DIR) + "/" + rel; }
 
 void run_thesis(benchmark::State &state, const char *schedule) {
     const eou::ekf::Scenario sc =
