@@ -69,6 +69,7 @@ set(EOU_CORE_SOURCES
   src/eou/io/datasheet_yaml.cpp
   src/eou/io/ekf_scenario.cpp
   src/eou/io/geomag_cof.cpp
+  src/eou/io/huge_pages.cpp
   src/eou/io/inclinometer.cpp
   src/eou/io/ipm_yaml.cpp
   src/eou/io/ipm_yaml_writer.cpp

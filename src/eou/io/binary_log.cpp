@@ -1,5 +1,6 @@
 // Raw binary sensor logs for `eou allan --dtype` (see sensor_log.hpp, BinaryLogOptions).
 #include "eou/io/sensor_log.hpp"
+#include "eou/io/huge_pages.hpp"
 #include "eou/io/text.hpp"
 
 #include "eou/error.hpp"
@@ -157,7 +158,7 @@ SensorLog read_binary_log(const std::string &path, const BinaryLogOptions &opt) 
         throw InputError({path, 0, 0, {}},
                          "the log has " + std::to_string(frames) + " frames; need at least 2");
     for (LogColumn &c : log.columns)
-        c.values.reserve(static_cast<std::size_t>(frames) + (opt.reserve_extra ? 1 : 0));
+        reserve_huge(c.values, static_cast<std::size_t>(frames) + (opt.reserve_extra ? 1 : 0));
     // Windows of 8 MiB (a multiple of the page size and of every sample size), populated in one
     // call and released one by one, so resident memory is the output plus one window.
     constexpr std::uint64_t kWindow = 8ull << 20;

@@ -2,6 +2,7 @@
 // binary logs are in binary_log.cpp. About 900 lines: the two CSV readers share the column,
 // unit and error conventions kept here, and the sensor log rows are read in blocks (below).
 #include "eou/io/text.hpp"
+#include "eou/io/huge_pages.hpp"
 #include "eou/io/sensor_log.hpp"
 
 #include "eou/error.hpp"
@@ -185,8 +186,8 @@ std::size_t expected_rows(std::uint64_t size, std::uint64_t consumed, std::uint6
 // Appends `src` to `dst`, growing by a quarter when full (not doubling: see expected_rows).
 void append(std::vector<double> &dst, const std::vector<double> &src) {
     if (dst.capacity() - dst.size() < src.size())
-        dst.reserve(std::max({dst.size() + src.size(), dst.capacity() + dst.capacity() / 4,
-                              std::size_t{4096}}));
+        reserve_huge(dst, std::max({dst.size() + src.size(), dst.capacity() + dst.capacity() / 4,
+                                    std::size_t{4096}}));
     dst.insert(dst.end(), src.begin(), src.end());
 }
 
@@ -655,9 +656,9 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
                     expected_rows(size, data_bytes + R.cut[k + 1], R.cut[k + 1] - R.cut[k],
                                   P.rows);
                 for (LogColumn &c : log.columns)
-                    c.values.reserve(rows);
+                    reserve_huge(c.values, rows);
                 if (time_col)
-                    time.reserve(rows);
+                    reserve_huge(time, rows);
             }
             for (const auto &[r, l] : P.line_jumps)
                 row_lines.add(static_cast<std::size_t>(log.rows) + r, base_line + l);

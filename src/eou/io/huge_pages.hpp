@@ -1,0 +1,31 @@
+// Reserving the long sample arrays of a log in transparent huge pages (a hint to the kernel;
+// values and results do not depend on it). Filling 80 MB of fresh 4 KiB pages costs ~20,000
+// page faults; in 2 MiB pages ~40. On a virtual machine the faults were most of the reading time
+// (README "Performance").
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace eou::io {
+
+// Asks for huge pages on the whole 2 MiB-aligned pages inside [p, p + bytes) when the range
+// spans at least 4 MiB; nothing otherwise, or where the system has no such advice.
+void advise_huge_pages(const void *p, std::size_t bytes) noexcept;
+
+// v.reserve(n), with the new storage advised as above before anything is written to it.
+template <class T> void reserve_huge(std::vector<T> &v, std::size_t n) {
+    if (n <= v.capacity())
+        return;
+    if (v.empty()) { // the new block is untouched: advise it before the first write
+        std::vector<T> fresh;
+        fresh.reserve(n);
+        advise_huge_pages(fresh.data(), n * sizeof(T));
+        v.swap(fresh);
+        return;
+    }
+    v.reserve(n); // the copy touches the front; the rest is still fresh
+    advise_huge_pages(v.data() + v.size(), (n - v.size()) * sizeof(T));
+}
+
+} // namespace eou::io
