@@ -323,8 +323,15 @@ struct PieceEvent {
     std::string field, message;
 };
 
-struct Piece {
-    std::vector<std::vector<double>> values; // per data column
+// Pieces are parsed concurrently and every row updates their vectors' ends: each piece, and each
+// of its column vectors, has cache lines of its own (sharing them made two threads read ~2.5x
+// slower than one).
+struct alignas(64) PieceColumn {
+    std::vector<double> v;
+};
+
+struct alignas(64) Piece {
+    std::vector<PieceColumn> values; // per data column
     std::vector<double> time;                // seconds
     // (row, line) within the piece where a row's line is not the previous row's + 1.
     std::vector<std::pair<std::size_t, std::int64_t>> line_jumps;
@@ -394,7 +401,7 @@ void record_row(Piece &out, std::int64_t line, std::int64_t &last_line) {
 void parse_piece(const RowFormat &F, const char *p, const char *const end, Piece &out) {
     out.values.resize(F.n_data);
     for (auto &v : out.values)
-        v.clear();
+        v.v.clear();
     out.time.clear();
     out.line_jumps.clear();
     out.events.clear();
@@ -416,7 +423,7 @@ void parse_piece(const RowFormat &F, const char *p, const char *const end, Piece
             if (F.time)
                 out.time.push_back(row[F.n_data] * F.time->to_s);
             for (std::size_t c = 0; c < F.n_data; ++c)
-                out.values[c].push_back(row[c]);
+                out.values[c].v.push_back(row[c]);
             record_row(out, line, last_line);
             p = next;
             continue;
@@ -465,7 +472,7 @@ void parse_piece(const RowFormat &F, const char *p, const char *const end, Piece
                           "\" as a finite number");
                 v = 0;
             }
-            out.values[c].push_back(v);
+            out.values[c].v.push_back(v);
         }
         record_row(out, line, last_line);
         if (out.events.empty() || out.events.back().kind != PieceEvent::StopCheck)
@@ -576,7 +583,7 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
     auto append_values = [&](Round &r) {
         for (const Piece &P : r.pieces) {
             for (std::size_t c = 0; c < F.n_data; ++c)
-                append(log.columns[c].values, P.values[c]);
+                append(log.columns[c].values, P.values[c].v);
             if (time_col)
                 append(time, P.time);
         }
