@@ -337,6 +337,10 @@ int execute(const AllanOptions &o, Context &ctx) {
         bo.channels = o.columns;
         bo.scale = o.scale.value_or(1.0);
         bo.rate_hz = *o.rate;
+        if (const auto jobs = static_cast<unsigned>(o.jobs); jobs > 1)
+            bo.for_each = [jobs](std::size_t n, const std::function<void(std::size_t)> &work) {
+                parallel_for(n, jobs, work);
+            };
         log = io::read_binary_log(o.input, bo);
     } else {
         if (o.scale)

@@ -77,6 +77,21 @@ void BM_oadev_octave_in_place(benchmark::State &state) {
                             static_cast<std::int64_t>(n));
 }
 
+// Lag-1 noise identification at every octave tau (what `eou allan` does without --alpha).
+void BM_noise_id_octave(benchmark::State &state) {
+    const auto n = static_cast<std::size_t>(state.range(0));
+    std::vector<double> x;
+    eou::allan::rate_to_phase(white_rate(n), 0.01, x);
+    const auto factors = eou::allan::averaging_factors(eou::allan::TauSet::Octave,
+                                                       static_cast<std::int64_t>(x.size()));
+    for (auto _ : state) {
+        auto alphas = eou::allan::identify_noise_all(x, factors);
+        benchmark::DoNotOptimize(alphas.data());
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(n));
+}
+
 void BM_first_touch(benchmark::State &state) {
     const auto n = static_cast<std::size_t>(state.range(0));
     for (auto _ : state) {
@@ -91,6 +106,7 @@ BENCHMARK(BM_oadev_octave)->Arg(10'000'000)->Arg(100'000'000)->Unit(benchmark::k
 BENCHMARK(BM_adev_octave)->Arg(10'000'000)->Arg(100'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_mdev_octave)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_oadev_octave_in_place)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_noise_id_octave)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_first_touch)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
 
 } // namespace

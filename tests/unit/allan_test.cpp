@@ -802,6 +802,65 @@ TEST(AllanBinary, BadFilesAreErrors) {
     EXPECT_NE(out.find("--scale applies to binary input"), std::string::npos) << out;
 }
 
+// A log of several 8 MiB windows, two channels interleaved, read in order and through a
+// concurrent executor: the same values; with non-finite samples in two later windows, the error
+// names the first of them whatever order the windows were decoded in.
+TEST(AllanBinary, WindowsInParallelGiveTheSameValuesAndFirstError) {
+    const std::string bin = scratch_dir() + "eou_allan_windows.bin";
+    constexpr std::size_t kFrames = 2'600'000; // 2 x 4 bytes x 2.6M = 20.8 MB: 3 windows
+    std::string raw;
+    raw.reserve(kFrames * 8);
+    std::mt19937 gen(7);
+    std::uniform_int_distribution<std::int32_t> d(-100000, 100000);
+    std::vector<double> gz, gx;
+    for (std::size_t i = 0; i < kFrames; ++i) {
+        const std::int32_t a = d(gen), b = d(gen);
+        append_le(raw, a);
+        append_le(raw, b);
+        gz.push_back(static_cast<double>(a) * 1e-4);
+        gx.push_back(static_cast<double>(b) * 1e-4);
+    }
+    eou::test::write_file(bin, raw);
+    eou::io::BinaryLogOptions o;
+    o.type = eou::io::BinaryType::Int32;
+    o.channels = {"gz_dps", "gx_dps"};
+    o.scale = 1e-4;
+    o.rate_hz = 100;
+    const auto in_order = eou::io::read_binary_log(bin, o);
+    // Reversed order: the last window first.
+    o.for_each = [](std::size_t n, const std::function<void(std::size_t)> &work) {
+        for (std::size_t i = n; i-- > 0;)
+            work(i);
+    };
+    const auto reversed = eou::io::read_binary_log(bin, o);
+    ASSERT_EQ(in_order.rows, static_cast<std::int64_t>(kFrames));
+    ASSERT_EQ(reversed.rows, static_cast<std::int64_t>(kFrames));
+    EXPECT_EQ(in_order.columns[0].values, gz);
+    EXPECT_EQ(in_order.columns[1].values, gx);
+    EXPECT_EQ(reversed.columns[0].values, gz);
+    EXPECT_EQ(reversed.columns[1].values, gx);
+
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::string fraw;
+    for (std::size_t i = 0; i < kFrames; ++i) {
+        append_le(fraw, i == 1'500'000 ? 1.0f : 0.5f);
+        append_le(fraw, i == 1'500'000 || i == 2'500'000 ? nan : 0.25f);
+    }
+    eou::test::write_file(bin, fraw);
+    o.type = eou::io::BinaryType::Float32;
+    o.scale = 1;
+    try {
+        (void)eou::io::read_binary_log(bin, o);
+        ADD_FAILURE() << "a NaN sample was accepted";
+    } catch (const eou::InputError &e) {
+        EXPECT_NE(std::string(e.what()).find("frame 1500000 (byte offset 12000004), channel "
+                                             "'gx_dps': the sample is not a finite number"),
+                  std::string::npos)
+            << e.what();
+    }
+    std::remove(bin.c_str());
+}
+
 TEST(AllanCli, JobsGiveTheSameOutput) {
     const std::string log = write_white_log(40000, 100, 0.05, 3);
     std::string one, two, three;

@@ -74,17 +74,14 @@ template <class T> inline T load_le(const unsigned char *p) {
     return v;
 }
 
-// Appends the elements [first, first + count) of a mapped window to the channels; returns the
-// index (from `first`) of the first non-finite value, or count.
+// Decodes the elements [first, first + count) of a mapped window into the channels (sized to the
+// whole log); returns the index (from `first`) of the first non-finite value, or count.
 template <class T>
 std::size_t decode(const unsigned char *p, std::uint64_t first, std::size_t count, double scale,
                    std::vector<LogColumn> &cols) {
     const std::size_t nch = cols.size();
     if (nch == 1) {
-        std::vector<double> &v = cols[0].values;
-        const std::size_t at = v.size();
-        v.resize(at + count);
-        double *out = v.data() + at;
+        double *out = cols[0].values.data() + first;
         bool finite = true;
         for (std::size_t i = 0; i < count; ++i) {
             const double x = static_cast<double>(load_le<T>(p + i * sizeof(T))) * scale;
@@ -99,15 +96,33 @@ std::size_t decode(const unsigned char *p, std::uint64_t first, std::size_t coun
         return count;
     }
     std::size_t ch = static_cast<std::size_t>(first % nch);
+    std::size_t row = static_cast<std::size_t>(first / nch);
     for (std::size_t i = 0; i < count; ++i) {
         const double x = static_cast<double>(load_le<T>(p + i * sizeof(T))) * scale;
         if (!std::isfinite(x))
             return i;
-        cols[ch].values.push_back(x);
-        if (++ch == nch)
+        cols[ch].values[row] = x;
+        if (++ch == nch) {
             ch = 0;
+            ++row;
+        }
     }
     return count;
+}
+
+// Asks the kernel to allocate the pages of [p, p + bytes) now (on the calling thread), so that
+// the page faults of a long column are taken by several threads instead of by the first writer.
+void populate(void *p, std::size_t bytes) noexcept {
+#if defined(MADV_POPULATE_WRITE)
+    constexpr std::uintptr_t kPage = 4096;
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t first = (a + kPage - 1) & ~(kPage - 1), last = (a + bytes) & ~(kPage - 1);
+    if (last > first) // refused on kernels before 5.14: the writes fault the pages instead
+        (void)::madvise(reinterpret_cast<void *>(first), last - first, MADV_POPULATE_WRITE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
 }
 
 } // namespace
@@ -157,12 +172,29 @@ SensorLog read_binary_log(const std::string &path, const BinaryLogOptions &opt) 
     if (frames < 2)
         throw InputError({path, 0, 0, {}},
                          "the log has " + std::to_string(frames) + " frames; need at least 2");
+    const ForEach &for_each = opt.for_each ? opt.for_each : ForEach(for_each_in_order);
+    // The columns: huge pages, populated in 32 MiB slices in parallel, then sized.
+    constexpr std::size_t kSlice = std::size_t{32} << 20;
+    const std::size_t column_bytes = static_cast<std::size_t>(frames) * sizeof(double);
+    const std::size_t slices = (column_bytes + kSlice - 1) / kSlice;
     for (LogColumn &c : log.columns)
         reserve_huge(c.values, static_cast<std::size_t>(frames) + (opt.reserve_extra ? 1 : 0));
-    // Windows of 8 MiB (a multiple of the page size and of every sample size), populated in one
-    // call and released one by one, so resident memory is the output plus one window.
+    if (opt.for_each)
+        for_each(slices * log.columns.size(), [&](std::size_t k) {
+            auto *base = reinterpret_cast<unsigned char *>(log.columns[k / slices].values.data());
+            const std::size_t off = (k % slices) * kSlice;
+            populate(base + off, std::min(kSlice, column_bytes - off));
+        });
+    for (LogColumn &c : log.columns)
+        c.values.resize(static_cast<std::size_t>(frames));
+    // Windows of 8 MiB (a multiple of the page size and of every sample size), each mapped,
+    // populated in one call, decoded into its rows and released, so resident memory is the output
+    // plus a window per thread.
     constexpr std::uint64_t kWindow = 8ull << 20;
-    for (std::uint64_t off = 0; off < bytes; off += kWindow) {
+    const auto windows = static_cast<std::size_t>((bytes + kWindow - 1) / kWindow);
+    std::vector<std::uint64_t> bad(windows, ~std::uint64_t{0}); // first non-finite element
+    for_each(windows, [&](std::size_t w) {
+        const std::uint64_t off = w * kWindow;
         const std::size_t len = static_cast<std::size_t>(std::min(kWindow, bytes - off));
         void *m = ::mmap(nullptr, len, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd,
                          static_cast<off_t>(off));
@@ -179,14 +211,17 @@ SensorLog read_binary_log(const std::string &path, const BinaryLogOptions &opt) 
         case BinaryType::Int32: ok = decode<std::int32_t>(p, first, count, opt.scale, log.columns); break;
         }
         ::munmap(m, len);
-        if (ok != count) {
-            const std::uint64_t e = first + ok;
-            const LogColumn &c = log.columns[static_cast<std::size_t>(e % log.columns.size())];
-            throw InputError({path, 0, 0, c.name},
-                             "frame " + std::to_string(e / log.columns.size()) + " (byte offset " +
-                                 std::to_string(e * elem) + "), channel '" + c.name +
-                                 "': the sample is not a finite number; expected finite samples");
-        }
+        if (ok != count)
+            bad[w] = first + ok;
+    });
+    for (const std::uint64_t e : bad) {
+        if (e == ~std::uint64_t{0})
+            continue;
+        const LogColumn &c = log.columns[static_cast<std::size_t>(e % log.columns.size())];
+        throw InputError({path, 0, 0, c.name},
+                         "frame " + std::to_string(e / log.columns.size()) + " (byte offset " +
+                             std::to_string(e * elem) + "), channel '" + c.name +
+                             "': the sample is not a finite number; expected finite samples");
     }
     log.rows = static_cast<std::int64_t>(frames);
     log.rate_hz = opt.rate_hz;

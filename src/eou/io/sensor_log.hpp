@@ -98,6 +98,9 @@ struct BinaryLogOptions {
     double scale = 1.0; // column value = raw sample * scale (e.g. LSB to deg/s)
     double rate_hz = 0; // > 0: the file has no time channel
     bool reserve_extra = true;
+    // Windows of the file decoded, and the columns' pages allocated, through this executor
+    // (empty: in order on the calling thread); the values and errors do not depend on it.
+    ForEach for_each;
 };
 
 // Reads the whole file (memory-mapped in windows, so the mapping never holds more than a window
