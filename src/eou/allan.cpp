@@ -508,69 +508,109 @@ double relative_error_v30(std::int64_t n_samples, std::int64_t m) {
 }
 
 // ---- lag-1 autocorrelation noise identification ----------------------------------------------
+//
+// Riley & Greenhall (2004), SP 1065 §5.6: the phase decimated by m, z_j = x[j m] minus its fitted
+// line, is differenced d = 0, 1, 2 times until the lag-1 autocorrelation r1 of the series shows
+// white noise (delta = r1 / (1 + r1) < 0.25); alpha = 2 - 2 d - round(2 delta).
+//
+// Two passes over the record whatever d turns out to be: the line's sums, then for d = 0, 1 and
+// 2 at once the sums from which r1 follows (see SeriesMoments). (Testing one d at a time, a mean
+// pass and a lag-1 pass each, read the record up to 7 times; it is memory-bound.)
 
 namespace {
 
-// The series the lag-1 test looks at, computed on the fly instead of stored (no copy of the
-// record per tau): z_i = phase[i m] minus the fitted line, differenced d times. Each value is
-// computed with the same operations in the same order as a stored, differenced copy would be,
-// so the result does not depend on this shortcut.
-struct Decimated {
-    const double *x;
-    std::int64_t m;
-    double icpt, slope;
-    double z(std::size_t i) const {
-        return x[static_cast<std::size_t>(static_cast<std::int64_t>(i) * m)] -
-               (icpt + slope * static_cast<double>(i));
+// Sums of a series v_0 .. v_{n-1} for its lag-1 autocorrelation about its mean, in one pass:
+// u_i = v_i - v_0 (a shift by a value of the series keeps the raw sums of the order of the
+// spread, so nothing cancels), S1 = sum u, S2 = sum u^2, P = sum_{i>=1} u_{i-1} u_i. With
+// mu = S1 / n: sum (u_i - mu)^2 = S2 - mu S1, and sum_{i>=1} (u_{i-1} - mu)(u_i - mu)
+// = P - mu (2 S1 - u_0 - u_{n-1}) + (n - 1) mu^2, u_0 = 0.
+struct SeriesMoments {
+    double shift = 0, s1 = 0, s2 = 0, p = 0, last = 0;
+    std::size_t n = 0;
+
+    void add(double v) {
+        if (n == 0)
+            shift = v;
+        next(v);
+    }
+    void next(double v) { // add() after the first value
+        const double u = v - shift;
+        s1 += u;
+        s2 += u * u;
+        p += last * u; // last = 0 before the first value
+        last = u;
+        ++n;
+    }
+
+    double r1() const {
+        if (n == 0)
+            return 0.0;
+        const double nn = static_cast<double>(n), mu = s1 / nn;
+        const double den = s2 - mu * s1;
+        const double num = p - mu * (2.0 * s1 - last) + (nn - 1.0) * mu * mu;
+        return den > 0 ? num / den : 0.0;
     }
 };
 
-// Calls f(v_i) for the n values v_i of the d-times differenced series, in order; each z is
-// computed once (a rolling window of d + 1 values).
-template <class F> void for_each_value(const Decimated &s, int d, std::size_t n, F &&f) {
-    if (n == 0)
-        return;
-    if (d == 0) {
-        for (std::size_t i = 0; i < n; ++i)
-            f(s.z(i));
-    } else if (d == 1) {
-        double z0 = s.z(0);
-        for (std::size_t i = 0; i < n; ++i) {
-            const double z1 = s.z(i + 1);
-            f(z1 - z0);
-            z0 = z1;
+// The series of z_j differenced 0, 1 and 2 times, fed one z at a time in order.
+struct NoiseMoments {
+    SeriesMoments d[3];
+    double z_prev = 0, v1_prev = 0;
+    std::size_t k = 0;
+
+    void add(double z) {
+        d[0].add(z);
+        if (k >= 1) {
+            const double v1 = z - z_prev;
+            d[1].add(v1);
+            if (k >= 2)
+                d[2].add(v1 - v1_prev);
+            v1_prev = v1;
         }
-    } else {
-        double z0 = s.z(0), z1 = s.z(1);
-        for (std::size_t i = 0; i < n; ++i) {
-            const double z2 = s.z(i + 2);
-            const double a = z1 - z0, b = z2 - z1;
-            f(b - a);
-            z0 = z1;
-            z1 = z2;
+        z_prev = z;
+        ++k;
+    }
+    void next(double z) { // add() from the third z on (k >= 2): the same sums without the checks
+        d[0].next(z);
+        const double v1 = z - z_prev;
+        d[1].next(v1);
+        d[2].next(v1 - v1_prev);
+        v1_prev = v1;
+        z_prev = z;
+        ++k;
+    }
+
+    // alpha from the first d whose series looks white (d = 2 at most); `count` points z_j.
+    std::optional<int> alpha(std::size_t count) const {
+        constexpr int kDmax = 2;
+        for (int dd = 0;; ++dd) {
+            const double r1 = d[dd].r1();
+            const double delta = r1 / (1.0 + r1);
+            if (delta < 0.25 || dd >= kDmax) {
+                const int a = static_cast<int>(-std::lround(2.0 * delta)) - 2 * dd + 2;
+                return std::clamp(a, -2, 2);
+            }
+            if (count - static_cast<std::size_t>(dd) - 1 < 3) // too short to difference again
+                return std::nullopt;
         }
     }
-}
+};
 
-// Lag-1 autocorrelation of the n values of the d-times differenced series (mean removed).
-double lag1_acf(const Decimated &s, int d, std::size_t n) {
-    double mean = 0;
-    for_each_value(s, d, n, [&](double v) { mean += v; });
-    mean /= static_cast<double>(n);
-    double num = 0, den = 0;
-    double prev_a = 0;
-    bool first = true;
-    // Same sums as: for i: a_i = v_i - mean; den += a_i^2; num += a_i (v_{i+1} - mean).
-    for_each_value(s, d, n, [&](double v) {
-        const double a = v - mean;
-        if (!first)
-            num += prev_a * a;
-        den += a * a;
-        prev_a = a;
-        first = false;
-    });
-    return den > 0 ? num / den : 0.0;
-}
+// Least-squares line through (j, x[j m]), j = 0 .. count-1, from its four sums.
+struct TrendSums {
+    double st = 0, sz = 0, stt = 0, stz = 0;
+    void add(double t, double z) {
+        st += t;
+        sz += z;
+        stt += t * t;
+        stz += t * z;
+    }
+    void line(std::size_t count, double &icpt, double &slope) const {
+        const double nz = static_cast<double>(count);
+        slope = (nz * stz - st * sz) / (nz * stt - st * st);
+        icpt = (sz - slope * st) / nz;
+    }
+};
 
 } // namespace
 
@@ -579,172 +619,61 @@ std::optional<int> identify_noise(std::span<const double> phase, std::int64_t m)
     if (m < 1 || n / m < 30)
         return std::nullopt;
     const auto count = static_cast<std::size_t>((n - 1) / m + 1); // i = 0, m, 2m, ... < n
+    auto x = [&](std::size_t j) {
+        return phase[static_cast<std::size_t>(static_cast<std::int64_t>(j) * m)];
+    };
     // Remove a linear trend (a constant rate offset) before testing: it would read as a random
     // walk at d = 0.
-    Decimated s{phase.data(), m, 0.0, 0.0};
-    const double nz = static_cast<double>(count);
-    double st = 0, sz = 0, stt = 0, stz = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        const double t = static_cast<double>(i);
-        const double z = phase[static_cast<std::size_t>(static_cast<std::int64_t>(i) * m)];
-        st += t;
-        sz += z;
-        stt += t * t;
-        stz += t * z;
-    }
-    s.slope = (nz * stz - st * sz) / (nz * stt - st * st);
-    s.icpt = (sz - s.slope * st) / nz;
-    constexpr int kDmax = 2;
-    std::size_t len = count;
-    for (int d = 0;; ++d) {
-        const double r1 = lag1_acf(s, d, len);
-        const double delta = r1 / (1.0 + r1);
-        if (delta < 0.25 || d >= kDmax) {
-            const int alpha = static_cast<int>(-std::lround(2.0 * delta)) - 2 * d + 2;
-            return std::clamp(alpha, -2, 2);
-        }
-        --len; // one difference more
-        if (len < 3)
-            return std::nullopt;
-    }
+    TrendSums t;
+    for (std::size_t j = 0; j < count; ++j)
+        t.add(static_cast<double>(j), x(j));
+    double icpt = 0, slope = 0;
+    t.line(count, icpt, slope);
+    NoiseMoments s;
+    for (std::size_t j = 0; j < count; ++j)
+        s.add(x(j) - (icpt + slope * static_cast<double>(j)));
+    return s.alpha(count);
 }
 
 namespace {
 
-// identify_noise() for several factors at once: the same stages (trend sums; then mean and
-// lag-1 sums of the series differenced d = 0, 1, 2 times) and the same sums in the same order,
-// but each stage of every factor is advanced in one blocked sweep over the record, so the record
-// is read ~7 times in all instead of ~5 times per factor (for m < 8 a strided pass still reads
-// every cache line).
+// identify_noise() for several factors at once, with the same sums in the same order: each pass
+// advances every factor through one blocked sweep over the record (a block stays in cache for
+// all the factors; for m < 8 a strided pass still reads every cache line).
 struct NoiseTask {
     std::int64_t m = 1;
     std::size_t count = 0; // decimated points
-    Decimated s{};
-    int d = 0;
-    int stage = 0;      // 0 trend sums; 1 mean of the d-series; 2 lag-1 sums; 3 done
-    std::size_t len = 0; // points of the d-times differenced series
-    double st = 0, sz = 0, stt = 0, stz = 0;
-    double mean = 0, num = 0, den = 0, prev_a = 0;
-    double z0 = 0, z1 = 0; // rolling window of the differencing
-    std::optional<int> result;
+    int stage = 0;         // 0 trend sums; 1 moments; 2 done
+    TrendSums trend;
+    double icpt = 0, slope = 0;
+    NoiseMoments moments;
 
-    // Points j (decimated index) with j m in [lo, hi).
-    void sweep(std::int64_t lo, std::int64_t hi) {
+    // Points j (decimated index) with j m in [lo, hi), j < count.
+    void sweep(const double *x, std::int64_t lo, std::int64_t hi) {
         const std::int64_t j0 = (lo + m - 1) / m;
-        std::int64_t j1 = (hi + m - 1) / m;
+        const std::int64_t j1 =
+            std::min<std::int64_t>((hi + m - 1) / m, static_cast<std::int64_t>(count));
         if (stage == 0) {
-            j1 = std::min<std::int64_t>(j1, static_cast<std::int64_t>(count));
-            for (std::int64_t j = j0; j < j1; ++j) {
-                const double t = static_cast<double>(j);
-                const double z = s.x[static_cast<std::size_t>(j * m)];
-                st += t;
-                sz += z;
-                stt += t * t;
-                stz += t * z;
-            }
+            TrendSums t = trend;
+            for (std::int64_t j = j0; j < j1; ++j)
+                t.add(static_cast<double>(j), x[static_cast<std::size_t>(j * m)]);
+            trend = t;
             return;
         }
-        // Series value i needs z(i .. i + d): it is emitted at j = i + d.
-        j1 = std::min<std::int64_t>(j1, static_cast<std::int64_t>(len) + d);
-        if (stage == 1) {
-            if (d == 0)
-                series<0, true>(j0, j1);
-            else if (d == 1)
-                series<1, true>(j0, j1);
-            else
-                series<2, true>(j0, j1);
-        } else {
-            if (d == 0)
-                series<0, false>(j0, j1);
-            else if (d == 1)
-                series<1, false>(j0, j1);
-            else
-                series<2, false>(j0, j1);
-        }
+        NoiseMoments s = moments;
+        const double a = icpt, b = slope;
+        std::int64_t j = j0;
+        for (; j < j1 && j < 2; ++j)
+            s.add(x[static_cast<std::size_t>(j * m)] - (a + b * static_cast<double>(j)));
+        for (; j < j1; ++j)
+            s.next(x[static_cast<std::size_t>(j * m)] - (a + b * static_cast<double>(j)));
+        moments = s;
     }
 
-    template <int D, bool Mean> void series(std::int64_t j0, std::int64_t j1) {
-        const double *x = s.x;
-        const double icpt = s.icpt, slope = s.slope;
-        double w0 = z0, w1 = z1, acc = Mean ? mean : 0, nu = num, de = den, pa = prev_a;
-        const double mu = mean;
-        for (std::int64_t j = j0; j < j1; ++j) {
-            const double z = x[static_cast<std::size_t>(j * m)] -
-                             (icpt + slope * static_cast<double>(j));
-            double v;
-            if constexpr (D == 0) {
-                v = z;
-            } else if constexpr (D == 1) {
-                v = z - w0;
-                w0 = z;
-                if (j < 1)
-                    continue;
-            } else {
-                const double a = w1 - w0, b = z - w1;
-                v = b - a;
-                w0 = w1;
-                w1 = z;
-                if (j < 2)
-                    continue;
-            }
-            if constexpr (Mean) {
-                acc += v;
-            } else {
-                const double a = v - mu;
-                if (j > D)
-                    nu += pa * a;
-                de += a * a;
-                pa = a;
-            }
-        }
-        z0 = w0;
-        z1 = w1;
-        if constexpr (Mean) {
-            mean = acc;
-        } else {
-            num = nu;
-            den = de;
-            prev_a = pa;
-        }
-    }
-
-    void start_series() {
-        mean = num = den = prev_a = 0;
-        z0 = z1 = 0;
-        stage = 1;
-    }
-
-    // After a sweep: the next stage (as identify_noise() goes on).
     void advance() {
-        if (stage == 0) {
-            const double nz = static_cast<double>(count);
-            s.slope = (nz * stz - st * sz) / (nz * stt - st * st);
-            s.icpt = (sz - s.slope * st) / nz;
-            len = count;
-            start_series(); // the rolling window is primed in sweep() (j < d)
-            return;
-        }
-        if (stage == 1) {
-            mean /= static_cast<double>(len);
-            stage = 2;
-            return;
-        }
-        const double r1 = den > 0 ? num / den : 0.0;
-        const double delta = r1 / (1.0 + r1);
-        constexpr int kDmax = 2;
-        if (delta < 0.25 || d >= kDmax) {
-            const int alpha = static_cast<int>(-std::lround(2.0 * delta)) - 2 * d + 2;
-            result = std::clamp(alpha, -2, 2);
-            stage = 3;
-            return;
-        }
-        ++d;
-        --len;
-        if (len < 3) {
-            stage = 3;
-            return;
-        }
-        start_series();
+        if (stage == 0)
+            trend.line(count, icpt, slope);
+        ++stage;
     }
 };
 
@@ -763,29 +692,21 @@ std::vector<std::optional<int>> identify_noise_all(std::span<const double> phase
         NoiseTask t;
         t.m = m;
         t.count = static_cast<std::size_t>((n - 1) / m + 1);
-        t.s = Decimated{phase.data(), m, 0.0, 0.0};
         tasks.push_back(t);
         slot.push_back(k);
     }
     constexpr std::int64_t kBlock = 1 << 15; // 256 KB of phase: stays in L2 for all factors
-    for (;;) {
-        bool active = false;
-        for (const NoiseTask &t : tasks)
-            active = active || t.stage < 3;
-        if (!active)
-            break;
+    for (int pass = 0; pass < 2 && !tasks.empty(); ++pass) {
         for (std::int64_t lo = 0; lo < n; lo += kBlock) {
             const std::int64_t hi = std::min(n, lo + kBlock);
             for (NoiseTask &t : tasks)
-                if (t.stage < 3)
-                    t.sweep(lo, hi);
+                t.sweep(phase.data(), lo, hi);
         }
         for (NoiseTask &t : tasks)
-            if (t.stage < 3)
-                t.advance();
+            t.advance();
     }
     for (std::size_t k = 0; k < tasks.size(); ++k)
-        out[slot[k]] = tasks[k].result;
+        out[slot[k]] = tasks[k].moments.alpha(tasks[k].count);
     return out;
 }
 

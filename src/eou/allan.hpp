@@ -107,8 +107,7 @@ double relative_error_v30(std::int64_t n_samples, std::int64_t m);
 // or nullopt when fewer than 30 averaged points remain.
 std::optional<int> identify_noise(std::span<const double> phase, std::int64_t m);
 // identify_noise(phase, m) for every m of `factors` (the same results), with the record read
-// ~7 times in all instead of ~5 times per factor: each step of every factor is advanced in one
-// blocked pass.
+// twice in all: each step of every factor is advanced in one blocked pass.
 std::vector<std::optional<int>> identify_noise_all(std::span<const double> phase,
                                                    std::span<const std::int64_t> factors);
 

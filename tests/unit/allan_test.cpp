@@ -1015,4 +1015,77 @@ TEST(AllanLib, FusedNoiseIdentificationEqualsOnePassPerFactor) {
         EXPECT_GT(seen[a], 0) << "alpha " << a - 2 << " never identified: the test covers less";
 }
 
+// The textbook form of the lag-1 test (SP 1065 §5.6; Riley & Greenhall 2004), with stored series:
+// decimate, remove the fitted line, then per d: difference, subtract the mean, r1 from two passes.
+std::optional<int> staged_noise_id(const std::vector<double> &x, std::int64_t m) {
+    const auto n = static_cast<std::int64_t>(x.size());
+    if (n / m < 30)
+        return std::nullopt;
+    std::vector<double> z;
+    for (std::int64_t i = 0; i < n; i += m)
+        z.push_back(x[static_cast<std::size_t>(i)]);
+    const double nz = static_cast<double>(z.size());
+    double st = 0, sz = 0, stt = 0, stz = 0;
+    for (std::size_t j = 0; j < z.size(); ++j) {
+        const double t = static_cast<double>(j);
+        st += t, sz += z[j], stt += t * t, stz += t * z[j];
+    }
+    const double b = (nz * stz - st * sz) / (nz * stt - st * st), a = (sz - b * st) / nz;
+    for (std::size_t j = 0; j < z.size(); ++j)
+        z[j] -= a + b * static_cast<double>(j);
+    for (int d = 0;; ++d) {
+        double mean = 0;
+        for (double v : z)
+            mean += v;
+        mean /= static_cast<double>(z.size());
+        double num = 0, den = 0;
+        for (std::size_t i = 0; i < z.size(); ++i) {
+            den += (z[i] - mean) * (z[i] - mean);
+            if (i > 0)
+                num += (z[i - 1] - mean) * (z[i] - mean);
+        }
+        const double r1 = den > 0 ? num / den : 0.0, delta = r1 / (1 + r1);
+        if (delta < 0.25 || d >= 2)
+            return std::clamp(static_cast<int>(-std::lround(2 * delta)) - 2 * d + 2, -2, 2);
+        for (std::size_t i = 0; i + 1 < z.size(); ++i)
+            z[i] = z[i + 1] - z[i];
+        z.pop_back();
+        if (z.size() < 3)
+            return std::nullopt;
+    }
+}
+
+TEST(AllanLib, OnePassNoiseIdentificationEqualsTheStagedTest) {
+    // The one-pass sums (shifted raw moments for d = 0, 1, 2 at once) against the stored, staged
+    // computation: the same alpha at every factor, on records of every noise type, with a large
+    // offset and drift added (which the shift and the fitted line must absorb).
+    std::mt19937_64 gen(99);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const std::size_t n = 60001;
+    std::vector<std::vector<double>> records(5, std::vector<double>(n));
+    double x1 = 0, x2 = 0, v2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        records[0][i] = g(gen);
+        x1 += g(gen);
+        records[1][i] = x1;
+        v2 += g(gen);
+        x2 += v2;
+        records[2][i] = x2;
+        records[3][i] = records[0][i] * 30 + x1 + 1e-3 * x2;
+        records[4][i] = 1e6 + 25.0 * static_cast<double>(i) + x1; // offset and constant rate
+    }
+    int compared = 0, seen[5] = {0, 0, 0, 0, 0};
+    for (const auto &x : records)
+        for (std::int64_t m = 1; m <= 2000; m = m < 8 ? m + 1 : m * 5 / 4) {
+            const auto want = staged_noise_id(x, m);
+            ASSERT_EQ(eou::allan::identify_noise(x, m), want) << "m = " << m;
+            ++compared;
+            if (want)
+                ++seen[*want + 2];
+        }
+    EXPECT_GT(compared, 150);
+    for (int a = 0; a < 5; ++a)
+        EXPECT_GT(seen[a], 0) << "alpha " << a - 2 << " never identified: the test covers less";
+}
+
 } // namespace
