@@ -308,6 +308,7 @@ if(EOU_BUILD_BENCH)
     tests/bench/bench_compare.cpp
     tests/bench/bench_ekf.cpp
     tests/bench/bench_engine.cpp
+    tests/bench/bench_readers.cpp
   )
   foreach(src ${EOU_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)

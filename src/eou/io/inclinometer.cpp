@@ -5,6 +5,7 @@
 #include "eou/units.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -29,12 +30,23 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
-// All lines of `in` through the shared line reader (line cap, '\r' and BOM dropped).
-std::vector<std::string> read_lines(LineReader& in) {
-    std::vector<std::string> lines;
+// All lines of `in` through the shared line reader (line cap, '\r' and BOM dropped), kept in one
+// buffer, each line followed by '\n' (no allocation per line).
+struct Text {
+    std::string all;
+    std::vector<std::string_view> lines; // into `all`
+};
+Text read_lines(LineReader& in) {
+    Text t;
+    std::vector<std::pair<std::size_t, std::size_t>> spans;
     std::string_view l;
-    while (in.next(l)) lines.emplace_back(l);
-    return lines;
+    while (in.next(l)) {
+        spans.emplace_back(t.all.size(), l.size());
+        (t.all += l) += '\n';
+    }
+    t.lines.reserve(spans.size());
+    for (const auto& [at, n] : spans) t.lines.emplace_back(t.all.data() + at, n);
+    return t;
 }
 
 std::string stem(const std::string& path) {
@@ -69,7 +81,7 @@ struct Header {
     char delim = ',';
 };
 
-Header scan_header(const std::vector<std::string>& lines) {
+Header scan_header(const std::vector<std::string_view>& lines) {
     Header h;
     for (std::size_t i = 0; i < lines.size(); ++i) {
         const std::string t = trim(lines[i]);
@@ -158,34 +170,36 @@ int find_col(const Header& h, const std::string& name) {
     return -1;
 }
 
-bool parse_double(const std::string& s, double& v) {
-    const auto r = parse_real(s);
-    if (r) v = *r;
-    return r && std::isfinite(v);
+bool parse_double(std::string_view s, double& v) {
+    return parse_number(s, v) && std::isfinite(v);
 }
 
 // Column position of field i in a delimited line (1-based), for messages.
-int column_of(const std::string& line, char delim, std::size_t field) {
+int column_of(std::string_view line, char delim, std::size_t field) {
     std::vector<CsvField> fields;
     split_fields(line, delim, fields);
     return field < fields.size() ? fields[field].column : 0;
 }
 
+// A data row: its line and the values of the columns asked for (at most kMaxCols).
+constexpr std::size_t kMaxCols = 5;
 struct Row {
     int line;
-    std::vector<double> v;
+    std::array<double, kMaxCols> v;
 };
 
 // Reads the numeric rows of `cols` (indices into the header). Collects errors.
-std::vector<Row> read_rows(const std::vector<std::string>& lines, const Header& h,
+std::vector<Row> read_rows(const std::vector<std::string_view>& lines, const Header& h,
                            const std::vector<int>& cols, const std::vector<std::string>& names,
                            const std::string& file, std::vector<InputError>& errors) {
     std::vector<Row> rows;
+    rows.reserve(lines.size() - std::min(lines.size(), static_cast<std::size_t>(h.header_line)));
+    std::vector<CsvField> f; // reused: no allocation per row
     for (std::size_t i = static_cast<std::size_t>(h.header_line); i < lines.size(); ++i) {
-        const std::string t = trim(lines[i]);
+        const std::string_view t = trim_view(lines[i]);
         if (t.empty() || t[0] == '#') continue;
         const int line = static_cast<int>(i) + 1;
-        auto f = split(t, h.delim);
+        split_fields(t, h.delim, f);
         Row r{line, {}};
         bool ok = true;
         for (std::size_t k = 0; k < cols.size(); ++k) {
@@ -199,17 +213,18 @@ std::vector<Row> read_rows(const std::vector<std::string>& lines, const Header& 
                 ok = false;
                 break;
             }
-            if (!parse_double(f[c], v)) {
+            const std::string_view text = trim_view(f[c].text);
+            if (!parse_double(text, v)) {
                 if (errors.size() < kMaxErrors)
                     errors.emplace_back(SourceLocation{file, line, column_of(lines[i], h.delim, c), names[k]},
-                                        "column '" + names[k] + "': cannot parse \"" + f[c] +
-                                            "\" as a finite number");
+                                        "column '" + names[k] + "': cannot parse \"" +
+                                            std::string(text) + "\" as a finite number");
                 ok = false;
                 continue;
             }
-            r.v.push_back(v);
+            r.v[k] = v;
         }
-        if (ok) rows.push_back(std::move(r));
+        if (ok) rows.push_back(r);
     }
     return rows;
 }
@@ -217,7 +232,9 @@ std::vector<Row> read_rows(const std::vector<std::string>& lines, const Header& 
 void sort_and_check_depths(std::vector<Row>& rows, const std::string& file,
                            std::vector<InputError>& errors) {
     // Inclinometer software often lists bottom-up: sort by depth, then reject duplicates.
-    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.v[0] < b.v[0]; });
+    const auto by_depth = [](const Row& a, const Row& b) { return a.v[0] < b.v[0]; };
+    if (!std::is_sorted(rows.begin(), rows.end(), by_depth)) // a stable sort of sorted rows is a no-op
+        std::stable_sort(rows.begin(), rows.end(), by_depth);
     for (std::size_t k = 1; k < rows.size(); ++k)
         if (!(rows[k].v[0] > rows[k - 1].v[0]) && errors.size() < kMaxErrors)
             errors.emplace_back(SourceLocation{file, rows[k].line, 0, "depth"},
@@ -247,9 +264,15 @@ void fill_params(const Header& h, Survey& s) {
 }
 
 // Horizontal direction vector (sin-components along A and B) -> NEV inc/azi.
-void direction(double sa, double sb, double a_az, double& inc, double& azi) {
-    const double n = sa * std::cos(a_az) - sb * std::sin(a_az);
-    const double e = sa * std::sin(a_az) + sb * std::cos(a_az);
+// The A axis's azimuth as its cosine and sine (computed once per log).
+struct AxisAzimuth {
+    double c, s;
+    explicit AxisAzimuth(double a_az) : c(std::cos(a_az)), s(std::sin(a_az)) {}
+};
+
+void direction(double sa, double sb, const AxisAzimuth& a, double& inc, double& azi) {
+    const double n = sa * a.c - sb * a.s;
+    const double e = sa * a.s + sb * a.c;
     const double s = std::min(1.0, std::hypot(n, e));
     inc = std::asin(s);
     azi = s == 0 ? 0.0 : wrap_two_pi(std::atan2(e, n));
@@ -289,23 +312,25 @@ void stations_from_displacement(const std::vector<double>& depth, const std::vec
     }
     if (!errors.empty()) return;
     Survey& s = log.survey;
+    const AxisAzimuth axis(a_az);
     log.interval_inc.assign(n, 0.0);
     log.interval_azi.assign(n, 0.0);
+
     for (std::size_t k = 1; k < n; ++k)
-        direction(va[k], vb[k], a_az, log.interval_inc[k], log.interval_azi[k]);
+        direction(va[k], vb[k], axis, log.interval_inc[k], log.interval_azi[k]);
     for (std::size_t k = 0; k < n; ++k) {
         double sa, sb;
         if (k == 0) sa = va[1], sb = vb[1];
         else if (k == n - 1) sa = va[k], sb = vb[k];
         else sa = 0.5 * (va[k] + va[k + 1]), sb = 0.5 * (vb[k] + vb[k + 1]);
         double inc, azi;
-        direction(sa, sb, a_az, inc, azi);
+        direction(sa, sb, axis, inc, azi);
         s.md.push_back(depth[k]);
         s.inc.push_back(inc);
         s.azi.push_back(azi);
         s.line.push_back(line[k]);
-        log.logged_north.push_back(da[k] * std::cos(a_az) - db[k] * std::sin(a_az));
-        log.logged_east.push_back(da[k] * std::sin(a_az) + db[k] * std::cos(a_az));
+        log.logged_north.push_back(da[k] * axis.c - db[k] * axis.s);
+        log.logged_east.push_back(da[k] * axis.s + db[k] * axis.c);
     }
 }
 
@@ -331,7 +356,8 @@ std::optional<LogFormat> parse_log_format(const std::string& s) {
 InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                       const LogReadOptions& o) {
     LineReader reader(in, name);
-    const std::vector<std::string> lines = read_lines(reader);
+    const Text text = read_lines(reader);
+    const std::vector<std::string_view>& lines = text.lines;
     const Header h = scan_header(lines);
     if (h.header_line == 0) throw InputError({name, 0, 0, ""}, "no header row; expected a survey, displacement or a0a180 log");
 
@@ -364,9 +390,7 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
     if (const std::string* v = meta(h, {"date", "survey_date"})) log.date = *v;
 
     if (log.format == LogFormat::Survey) {
-        std::string all;
-        for (const std::string& l : lines) (all += l) += '\n';
-        std::istringstream is(all);
+        std::istringstream is(text.all);
         SurveyReadResult r = read_survey_csv(is, name);
         log.survey = std::move(r.survey);
         log.warnings = std::move(r.warnings);
@@ -545,15 +569,15 @@ InclinometerLog read_inclinometer_log_file(const std::string& path, const LogRea
 LogHead read_log_head(const std::string& path) {
     std::ifstream f(path);
     if (!f) throw InputError({path, 0, 0, ""}, "cannot open the file for reading");
-    std::vector<std::string> lines;
+    std::vector<std::string> kept;
     LineReader reader(f, path);
     std::string_view l;
     while (reader.next(l)) {
-        lines.emplace_back(l);
+        kept.emplace_back(l);
         const std::string_view t = trim_view(l);
         if (!t.empty() && t[0] != '#') break;
     }
-    const Header h = scan_header(lines);
+    const Header h = scan_header(std::vector<std::string_view>(kept.begin(), kept.end()));
     LogHead head;
     if (const std::string* v = meta(h, {"hole", "hole_id", "holeid", "column", "pile"})) head.hole = *v;
     if (head.hole.empty()) head.hole = stem(path);

@@ -39,19 +39,26 @@ std::string suffix_list(const char* letter, const Unit* u, std::size_t n) {
     return s;
 }
 
-std::vector<std::pair<std::string_view, int>> split(const std::string& line) {
-    std::vector<std::pair<std::string_view, int>> out;
+// The fields of `line` (split at ',', blanks trimmed) with their 1-based columns, into `out`
+// (cleared; reused across rows, so a row allocates nothing).
+void split(std::string_view line, std::vector<std::pair<std::string_view, int>>& out) {
+    out.clear();
     std::size_t a = 0;
     for (;;) {
         const std::size_t e = line.find(',', a);
-        const std::size_t end = e == std::string::npos ? line.size() : e;
+        const std::size_t end = e == std::string_view::npos ? line.size() : e;
         std::size_t s = a, t = end;
         while (s < t && std::isspace(static_cast<unsigned char>(line[s]))) ++s;
         while (t > s && std::isspace(static_cast<unsigned char>(line[t - 1]))) --t;
-        out.emplace_back(std::string_view(line).substr(s, t - s), static_cast<int>(s) + 1);
-        if (e == std::string::npos) break;
+        out.emplace_back(line.substr(s, t - s), static_cast<int>(s) + 1);
+        if (e == std::string_view::npos) break;
         a = e + 1;
     }
+}
+
+std::vector<std::pair<std::string_view, int>> split(std::string_view line) {
+    std::vector<std::pair<std::string_view, int>> out;
+    split(line, out);
     return out;
 }
 
@@ -64,7 +71,8 @@ struct RawSurveyReader::Impl {
     bool stop_at_first_error = false;
     RawSurveyLog log; // header only: readings stay empty
     std::vector<InputError> errors;
-    std::string line;
+    std::string_view line; // the current line, valid until the next one is read
+    std::vector<std::pair<std::string_view, int>> fields; // of the current row
     int lineno = 0;
     int idx_md = -1, idx_time = -1;
     double md_factor = 1.0;
@@ -93,7 +101,7 @@ struct RawSurveyReader::Impl {
         std::string_view v;
         if (!lines.next(v)) return false;
         lineno = location_line(lines.line_number());
-        line.assign(v);
+        line = v;
         return true;
     }
 
@@ -197,7 +205,7 @@ struct RawSurveyReader::Impl {
 
     // One data row (in `line`); false when it has an error (recorded).
     bool row(RawReading& r) {
-        const auto fields = split(line);
+        split(line, fields);
         if (fields.size() != ncols) {
             error(lineno, 1, "row has " + std::to_string(fields.size()) + " fields; the header has " +
                                  std::to_string(ncols));
@@ -262,7 +270,7 @@ struct RawSurveyReader::Impl {
 
     bool next(RawReading& r) {
         while (!done && next_line()) {
-            const std::string t = trim(line);
+            const std::string_view t = trim_view(line);
             if (t.empty() || t[0] == '#') continue; // comments below the header are ignored
             if (row(r) && errors.empty()) {
                 ++count;

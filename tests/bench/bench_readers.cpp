@@ -1,0 +1,114 @@
+// CSV reading rate of the survey, inclinometer and raw-tool readers, from memory (the text is
+// built once; each iteration parses all of it). Target: >= 300 MB/s per core for every reader
+// (the sensor-log reader is measured end to end by scripts/bench).
+//
+//   build/bench_readers
+#include "eou/io/inclinometer.hpp"
+#include "eou/io/raw_survey_csv.hpp"
+#include "eou/io/survey_csv.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <istream>
+#include <streambuf>
+#include <string>
+
+namespace {
+
+// The survey scripts/make-survey writes: md (10 m), inc and azi with six decimals.
+std::string survey_text(int n) {
+    std::string s = "# well: synthetic benchmark well\n# latitude_deg: 60\n# btotal_nT: 50000\n"
+                    "# dip_deg: 72\n# declination_deg: -4\nmd,inc,azi\n";
+    char row[96];
+    for (int k = 0; k < n; ++k) {
+        const double md = 10.0 * k;
+        double inc = std::min(0.03 * k, 85.0) + 2 * std::sin(0.001 * md);
+        if (k == 0 || inc < 0) inc = 0;
+        double azi = 30 + 0.01 * k;
+        azi -= 360 * std::floor(azi / 360);
+        std::snprintf(row, sizeof row, "%d,%.6f,%.6f\n", 10 * k, inc, azi);
+        s += row;
+    }
+    return s;
+}
+
+// An A0/A180 inclinometer log (scripts/make-logs --format a0a180): readings every 0.5 m.
+std::string a0a180_text(int n) {
+    std::string s = "# hole: H1\n# interval: 0.5 m\ndepth,A0,A180,B0,B180\n";
+    char row[96];
+    for (int k = 1; k <= n; ++k) {
+        const double a = 80 * std::sin(0.01 * k), b = 40 * std::cos(0.013 * k);
+        std::snprintf(row, sizeof row, "%.1f,%.2f,%.2f,%.2f,%.2f\n", 0.5 * k, a - 6, -a - 1, b + 3,
+                      -b + 2);
+        s += row;
+    }
+    return s;
+}
+
+// A raw tool log: md and an accelerometer and magnetometer triad per station.
+std::string raw_text(int n) {
+    std::string s = "md_m,gx_mps2,gy_mps2,gz_mps2,bx_nT,by_nT,bz_nT\n";
+    char row[160];
+    for (int k = 0; k < n; ++k) {
+        const double t = 0.001 * k;
+        std::snprintf(row, sizeof row, "%d,%.5f,%.5f,%.5f,%.1f,%.1f,%.1f\n", 10 * k + 10,
+                      0.3 * std::sin(t), 0.2 * std::cos(t), 9.79, 18000 * std::cos(t),
+                      18000 * std::sin(t), 47000.0);
+        s += row;
+    }
+    return s;
+}
+
+// An istream over the text itself (an istringstream would copy it every iteration).
+struct ViewBuf : std::streambuf {
+    explicit ViewBuf(const std::string& s) {
+        char* p = const_cast<char*>(s.data());
+        setg(p, p, p + s.size());
+    }
+};
+
+template <class Read> void run(benchmark::State& state, const std::string& text, Read read) {
+    for (auto _ : state) {
+        ViewBuf buf(text);
+        std::istream in(&buf);
+        benchmark::DoNotOptimize(read(in));
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(text.size()));
+}
+
+void BM_SurveyCsv(benchmark::State& state) {
+    const std::string text = survey_text(static_cast<int>(state.range(0)));
+    run(state, text, [](std::istream& in) {
+        return eou::io::read_survey_csv(in, "bench.csv").survey.md.size();
+    });
+}
+
+void BM_InclinometerA0A180(benchmark::State& state) {
+    const std::string text = a0a180_text(static_cast<int>(state.range(0)));
+    run(state, text, [](std::istream& in) {
+        return eou::io::read_inclinometer_log(in, "bench.csv").survey.md.size();
+    });
+}
+
+// One reading at a time, as `eou survey --raw` streams them (the whole-log form adds a vector of
+// ~100 bytes per reading).
+void BM_RawSurveyCsv(benchmark::State& state) {
+    const std::string text = raw_text(static_cast<int>(state.range(0)));
+    run(state, text, [](std::istream& in) {
+        eou::io::RawSurveyReader reader(in, "bench.csv");
+        eou::io::RawReading r;
+        double sum = 0;
+        while (reader.next(r)) sum += r.g[2];
+        return sum;
+    });
+}
+
+BENCHMARK(BM_SurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_InclinometerA0A180)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_RawSurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+
+} // namespace
+BENCHMARK_MAIN();
