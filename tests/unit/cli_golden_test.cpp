@@ -45,15 +45,21 @@ TEST_P(CliGolden, Case) {
     const CliResult r = run_cli(args, in);
     const std::string where = "tests/cli/cases.yaml:" + std::to_string(c.line) + " (" + c.name + ")";
     EXPECT_EQ(r.exit_code, c.node["exit"].as<int>()) << where << "\nstderr: " << r.err;
-    if (c.node["stderr_contains"])
-        for (const auto& s : c.node["stderr_contains"])
+    if (c.node["stderr_contains"]) {
+        for (const auto& s : c.node["stderr_contains"]) {
             EXPECT_NE(r.err.find(expand(s.as<std::string>())), std::string::npos)
                 << where << ": stderr lacks \"" << s.as<std::string>() << "\"\nstderr: " << r.err;
-    if (c.node["stdout_contains"])
-        for (const auto& s : c.node["stdout_contains"])
+        }
+    }
+    if (c.node["stdout_contains"]) {
+        for (const auto& s : c.node["stdout_contains"]) {
             EXPECT_NE(r.out.find(expand(s.as<std::string>())), std::string::npos)
                 << where << ": stdout lacks \"" << s.as<std::string>() << "\"";
-    if (c.node["stdout_empty"] && c.node["stdout_empty"].as<bool>()) EXPECT_EQ(r.out, "") << where;
+        }
+    }
+    if (c.node["stdout_empty"] && c.node["stdout_empty"].as<bool>()) {
+        EXPECT_EQ(r.out, "") << where;
+    }
     if (c.node["file_contains"])
         for (const auto& f : c.node["file_contains"]) {
             const std::string path = expand(f["file"].as<std::string>());

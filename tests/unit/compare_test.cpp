@@ -67,7 +67,9 @@ TEST(Compare, VerdictAtBelowAboveLimit) {
         const auto r = eou::compare_one(m, s, {t}, o);
         EXPECT_EQ(r.pass, pass) << factor;
         EXPECT_NEAR(r.worst, 1.0 / factor, 1e-12);
-        if (!pass) EXPECT_EQ(*r.first_exceeded_md, s.md.back());
+        if (!pass) {
+            EXPECT_EQ(*r.first_exceeded_md, s.md.back());
+        }
     }
     // Depth-proportional: limit MD/75 at every station.
     const auto r = eou::compare_one(m, s, {eou::parse_tolerance("h=1:75")}, o);

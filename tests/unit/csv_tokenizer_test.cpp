@@ -203,7 +203,9 @@ TEST(CsvTokenizer, ReadSomeSourceGivesEachLineOnceItsNewlineIsRead) {
             const bool ready = r.has_line();
             const std::size_t calls = src->calls;
             if (!r.next(line)) break;
-            if (ready) EXPECT_EQ(src->calls, calls) << "has_line() but the source was read";
+            if (ready) {
+                EXPECT_EQ(src->calls, calls) << "has_line() but the source was read";
+            }
             got.emplace_back(line);
             EXPECT_EQ(r.line_number(), static_cast<std::int64_t>(got.size()));
             const std::size_t nl = text.find('\n', line_end);

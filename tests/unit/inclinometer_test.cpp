@@ -147,8 +147,9 @@ TEST(InclinometerReader, A0A180HandValues) {
     EXPECT_DOUBLE_EQ(log.survey.md.back(), 4.0);
     for (std::size_t k = 0; k < 7; ++k) {
         EXPECT_NEAR(std::sin(log.interval_inc[k + 1]), sin_expect[k], kTol) << "reading " << k;
-        if (sin_expect[k] > 0)
+        if (sin_expect[k] > 0) {
             EXPECT_NEAR(log.interval_azi[k + 1], azi_expect[k] * kDeg, 1e-12) << "reading " << k;
+        }
     }
     // Every checksum is 20: mean 20, σ 0, nothing flagged.
     EXPECT_DOUBLE_EQ(log.checksum_a.mean, 20.0);

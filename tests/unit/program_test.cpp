@@ -173,8 +173,9 @@ TEST(SurveyProgram, TwoLegsOfOneModelKeepRWGAndResetS) {
             } else {
                 expect_close(sum, one.cov[t][k], 1e-12, code + " at station " + std::to_string(k));
             }
-            if (prop == eou::Propagation::Well || prop == eou::Propagation::Global)
+            if (prop == eou::Propagation::Well || prop == eou::Propagation::Global) {
                 EXPECT_EQ(src.size(), 1u) << code << ": one source per well";
+            }
         }
     }
     EXPECT_GT(checked_s, 20u);

@@ -54,10 +54,15 @@ void expect_printed(double actual, double printed, int digits, const std::string
 void check_vector(const Cov6& c, double dn, double de, double dv, const std::string& what) {
     expect_printed(std::sqrt(c.nn), std::fabs(dn), 6, what + " |dN|");
     expect_printed(std::sqrt(c.ee), std::fabs(de), 6, what + " |dE|");
-    if (dv != 0) expect_printed(std::sqrt(c.vv), std::fabs(dv), 5, what + " |dV|");
-    else EXPECT_EQ(c.vv, 0.0) << what;
+    if (dv != 0) {
+        expect_printed(std::sqrt(c.vv), std::fabs(dv), 5, what + " |dV|");
+    } else {
+        EXPECT_EQ(c.vv, 0.0) << what;
+    }
     EXPECT_GT(c.ne * dn * de, 0) << what << ": sign of dN*dE";
-    if (dv != 0) EXPECT_GT(c.nv * dn * dv, 0) << what << ": sign of dN*dV";
+    if (dv != 0) {
+        EXPECT_GT(c.nv * dn * dv, 0) << what << ": sign of dN*dV";
+    }
 }
 
 TEST(WorkedExample61, InclinationAndAzimuthErrorRev4AndRev5) {

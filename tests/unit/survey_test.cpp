@@ -93,7 +93,10 @@ void expect_chord(const Arc& a, double length, double beta, double tol_m) {
                                std::sin((long double)a.inc2) * std::sin((long double)a.azi2),
                                std::cos((long double)a.inc2)};
     long double b[3], nb = 0;
-    for (int i = 0; i < 3; ++i) nb += (b[i] = t1[i] + t2[i]) * b[i];
+    for (int i = 0; i < 3; ++i) {
+        b[i] = t1[i] + t2[i];
+        nb += b[i] * b[i];
+    }
     nb = std::sqrt(nb);
     const double tol = tol_m + 16.0 * 2.2e-16 * static_cast<double>(chord / nb);
     const double got[3] = {p.north[1], p.east[1], p.tvd[1]};
