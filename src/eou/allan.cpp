@@ -533,7 +533,7 @@ struct SeriesMoments {
             shift = v;
         next(v);
     }
-    void next(double v) { // add() after the first value
+    void next(double v) { // add() after the first value (n >= 1)
         const double u = v - shift;
         s1 += u;
         s2 += u * u;
@@ -570,14 +570,51 @@ struct NoiseMoments {
         z_prev = z;
         ++k;
     }
-    void next(double z) { // add() from the third z on (k >= 2): the same sums without the checks
-        d[0].next(z);
-        const double v1 = z - z_prev;
-        d[1].next(v1);
-        d[2].next(v1 - v1_prev);
-        v1_prev = v1;
-        z_prev = z;
-        ++k;
+    // add() of z_j = x[j m] - (a + b j) for j in [j0, j1), from the third z on (k >= 2): the same
+    // operations on the same values, with the d = 0 and d = 1 sums side by side in the two lanes
+    // of a vector (each lane's arithmetic is the scalar one, so the sums are bit for bit those
+    // of add()).
+    void steady(const double *x, std::int64_t m, std::int64_t j0, std::int64_t j1, double a,
+                double b) {
+        using V2 = double __attribute__((vector_size(16)));
+        const V2 shift = {d[0].shift, d[1].shift};
+        V2 s1 = {d[0].s1, d[1].s1}, s2 = {d[0].s2, d[1].s2}, p = {d[0].p, d[1].p},
+           last = {d[0].last, d[1].last};
+        double e1 = d[2].s1, e2 = d[2].s2, ep = d[2].p, elast = d[2].last;
+        const double eshift = d[2].shift;
+        double zp = z_prev, v1p = v1_prev;
+        for (std::int64_t j = j0; j < j1; ++j) {
+            const double z = x[static_cast<std::size_t>(j * m)] - (a + b * static_cast<double>(j));
+            const double v1 = z - zp;
+            const V2 u = V2{z, v1} - shift;
+            s1 += u;
+            s2 += u * u;
+            p += last * u;
+            last = u;
+            const double w = (v1 - v1p) - eshift;
+            e1 += w;
+            e2 += w * w;
+            ep += elast * w;
+            elast = w;
+            v1p = v1;
+            zp = z;
+        }
+        const auto n = static_cast<std::size_t>(std::max<std::int64_t>(0, j1 - j0));
+        for (int i = 0; i < 2; ++i) {
+            d[i].s1 = s1[i];
+            d[i].s2 = s2[i];
+            d[i].p = p[i];
+            d[i].last = last[i];
+            d[i].n += n;
+        }
+        d[2].s1 = e1;
+        d[2].s2 = e2;
+        d[2].p = ep;
+        d[2].last = elast;
+        d[2].n += n;
+        z_prev = zp;
+        v1_prev = v1p;
+        k += n;
     }
 
     // alpha from the first d whose series looks white (d = 2 at most); `count` points z_j.
@@ -665,8 +702,7 @@ struct NoiseTask {
         std::int64_t j = j0;
         for (; j < j1 && j < 2; ++j)
             s.add(x[static_cast<std::size_t>(j * m)] - (a + b * static_cast<double>(j)));
-        for (; j < j1; ++j)
-            s.next(x[static_cast<std::size_t>(j * m)] - (a + b * static_cast<double>(j)));
+        s.steady(x, m, j, j1, a, b);
         moments = s;
     }
 
