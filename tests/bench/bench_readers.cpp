@@ -95,6 +95,15 @@ void BM_InclinometerA0A180(benchmark::State& state) {
 
 // One reading at a time, as `eou survey --raw` streams them (the whole-log form adds a vector of
 // ~100 bytes per reading).
+// The same reader on a survey-format log (md, inc, azi): the reading without the A0/A180
+// desurvey.
+void BM_InclinometerSurvey(benchmark::State& state) {
+    const std::string text = "# hole: H1\n" + survey_text(static_cast<int>(state.range(0)));
+    run(state, text, [](std::istream& in) {
+        return eou::io::read_inclinometer_log(in, "bench.csv").survey.md.size();
+    });
+}
+
 void BM_RawSurveyCsv(benchmark::State& state) {
     const std::string text = raw_text(static_cast<int>(state.range(0)));
     run(state, text, [](std::istream& in) {
@@ -108,6 +117,7 @@ void BM_RawSurveyCsv(benchmark::State& state) {
 
 BENCHMARK(BM_SurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_InclinometerA0A180)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_InclinometerSurvey)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RawSurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 
 } // namespace

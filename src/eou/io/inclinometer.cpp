@@ -9,10 +9,12 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <streambuf>
 
 namespace eou::io {
 
@@ -30,24 +32,60 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
-// All lines of `in` through the shared line reader (line cap, '\r' and BOM dropped), kept in one
-// buffer, each line followed by '\n' (no allocation per line).
+// All lines of `in`, read in large blocks into one buffer (no copy per line) and split with
+// the shared line reader's rules: '\n' ends a line, one '\r' before it is dropped, a UTF-8 BOM
+// at the start of line 1 is dropped, a line over the cap is an error at its line (raised as
+// soon as the cap is passed, so a newline-free stream is never buffered whole).
 struct Text {
-    std::string all;
+    std::string all;                     // the input as read
     std::vector<std::string_view> lines; // into `all`
 };
 Text read_lines(LineReader& in) {
     Text t;
     std::vector<std::pair<std::size_t, std::size_t>> spans;
-    std::string_view l;
-    while (in.next(l)) {
-        spans.emplace_back(t.all.size(), l.size());
-        (t.all += l) += '\n';
+    const std::size_t cap = in.max_line();
+    std::int64_t line_no = 0;
+    auto line = [&](std::size_t a, std::size_t b) { // [a, b) without its '\n'
+        ++line_no;
+        if (b > a && t.all[b - 1] == '\r') --b;
+        if (b - a > cap) throw line_too_long(in.name(), line_no, cap);
+        if (line_no == 1 && b - a >= 3 && static_cast<unsigned char>(t.all[a]) == 0xEF &&
+            static_cast<unsigned char>(t.all[a + 1]) == 0xBB &&
+            static_cast<unsigned char>(t.all[a + 2]) == 0xBF)
+            a += 3;
+        spans.emplace_back(a, b - a);
+    };
+    constexpr std::size_t kBlock = std::size_t{1} << 20;
+    std::size_t start = 0; // of the line not yet complete
+    for (;;) {
+        const std::size_t old = t.all.size();
+        t.all.resize(old + kBlock);
+        const std::size_t got = in.read_raw(t.all.data() + old, kBlock);
+        t.all.resize(old + got);
+        for (std::size_t at = old;;) {
+            const auto* nl = static_cast<const char*>(
+                std::memchr(t.all.data() + at, '\n', t.all.size() - at));
+            if (!nl) break;
+            const auto end = static_cast<std::size_t>(nl - t.all.data());
+            line(start, end);
+            start = at = end + 1;
+        }
+        if (t.all.size() - start > cap + 1) throw line_too_long(in.name(), line_no + 1, cap);
+        if (got == 0) break;
     }
+    if (start < t.all.size()) line(start, t.all.size());
     t.lines.reserve(spans.size());
     for (const auto& [at, n] : spans) t.lines.emplace_back(t.all.data() + at, n);
     return t;
 }
+
+// An istream over text held elsewhere (no copy of it).
+struct ViewBuf : std::streambuf {
+    explicit ViewBuf(const std::string& s) {
+        char* p = const_cast<char*>(s.data()); // read only: the get area is never written
+        setg(p, p, p + s.size());
+    }
+};
 
 std::string stem(const std::string& path) {
     std::size_t slash = path.find_last_of('/');
@@ -390,7 +428,8 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
     if (const std::string* v = meta(h, {"date", "survey_date"})) log.date = *v;
 
     if (log.format == LogFormat::Survey) {
-        std::istringstream is(text.all);
+        ViewBuf buf(text.all);
+        std::istream is(&buf);
         SurveyReadResult r = read_survey_csv(is, name);
         log.survey = std::move(r.survey);
         log.warnings = std::move(r.warnings);
