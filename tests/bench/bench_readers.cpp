@@ -62,10 +62,23 @@ std::string raw_text(int n) {
 }
 
 // An istream over the text itself (an istringstream would copy it every iteration).
+// Seekable like a file stream (a reader may ask for the size), never written.
 struct ViewBuf : std::streambuf {
     explicit ViewBuf(const std::string& s) {
         char* p = const_cast<char*>(s.data());
         setg(p, p, p + s.size());
+    }
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+        const off_type base = dir == std::ios_base::beg ? 0
+                              : dir == std::ios_base::cur ? gptr() - eback()
+                                                          : egptr() - eback();
+        const off_type at = base + off;
+        if (at < 0 || at > egptr() - eback()) return pos_type(off_type(-1));
+        setg(eback(), eback() + at, egptr());
+        return pos_type(at);
+    }
+    pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+        return seekoff(off_type(pos), std::ios_base::beg, which);
     }
 };
 

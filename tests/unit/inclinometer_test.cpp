@@ -265,6 +265,38 @@ TEST(InclinometerReader, SurveyFormatDelegatesToSurveyCsv) {
     EXPECT_NEAR(log.survey.inc[1], 1 * kDeg, kTol);
 }
 
+// The reader asks a seekable stream for its size (to read it into one block) and must leave a
+// stream that cannot tell, or one already partly read, as it found it: the same log from a
+// string stream, from a stream that cannot seek, and from a stream whose first line was read
+// by the caller.
+TEST(InclinometerReader, SeekableAndUnseekableStreamsReadTheSame) {
+    const std::string text = "# hole: P1\ndepth,A0,A180,B0,B180\n0.5,420,-420,10,-10\n"
+                             "1.0,1010,-990,30,-10\n1.5,1010,-990,1010,-990\n";
+    struct NoSeek : std::streambuf {
+        explicit NoSeek(const std::string& s) {
+            char* p = const_cast<char*>(s.data());
+            setg(p, p, p + s.size());
+        }
+    };
+    std::istringstream seekable(text);
+    const InclinometerLog a = read_inclinometer_log(seekable, "p.csv");
+    NoSeek buf(text);
+    std::istream unseekable(&buf);
+    const InclinometerLog b = read_inclinometer_log(unseekable, "p.csv");
+    std::istringstream later("preamble the caller reads\n" + text);
+    std::string first;
+    std::getline(later, first);
+    const InclinometerLog c = read_inclinometer_log(later, "p.csv");
+    ASSERT_EQ(a.survey.size(), 4u);
+    for (const InclinometerLog* l : {&b, &c}) {
+        EXPECT_EQ(l->hole, "P1");
+        EXPECT_EQ(l->survey.md, a.survey.md);
+        EXPECT_EQ(l->survey.inc, a.survey.inc);
+        EXPECT_EQ(l->survey.azi, a.survey.azi);
+        EXPECT_EQ(l->survey.line, a.survey.line);
+    }
+}
+
 TEST(InclinometerReader, ErrorsCarryFileAndLine) {
     std::istringstream bad("depth_m,A_mm,B_mm\n0,0,0\n0.5,1..2,0\n1.0,0,x\n");
     try {

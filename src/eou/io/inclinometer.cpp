@@ -32,7 +32,7 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
-// All lines of `in`, read in large blocks into one buffer (no copy per line) and split with
+// All lines of `in`, read in blocks into one buffer (no copy per line) and split with
 // the shared line reader's rules: '\n' ends a line, one '\r' before it is dropped, a UTF-8 BOM
 // at the start of line 1 is dropped, a line over the cap is an error at its line (raised as
 // soon as the cap is passed, so a newline-free stream is never buffered whole).
@@ -40,8 +40,9 @@ struct Text {
     std::string all;                     // the input as read
     std::vector<std::string_view> lines; // into `all`
 };
-Text read_lines(LineReader& in) {
+Text read_lines(LineReader& in, std::size_t size_hint) {
     Text t;
+    t.all.reserve(size_hint); // one block for a file instead of a doubling buffer
     std::vector<std::pair<std::size_t, std::size_t>> spans;
     const std::size_t cap = in.max_line();
     std::int64_t line_no = 0;
@@ -55,13 +56,14 @@ Text read_lines(LineReader& in) {
             a += 3;
         spans.emplace_back(a, b - a);
     };
-    constexpr std::size_t kBlock = std::size_t{1} << 20;
+    // Through a 64 KiB block on the stack: a log of a few kB costs a few kB.
+    constexpr std::size_t kBlock = std::size_t{1} << 16;
+    char block[kBlock];
     std::size_t start = 0; // of the line not yet complete
     for (;;) {
         const std::size_t old = t.all.size();
-        t.all.resize(old + kBlock);
-        const std::size_t got = in.read_raw(t.all.data() + old, kBlock);
-        t.all.resize(old + got);
+        const std::size_t got = in.read_raw(block, kBlock);
+        t.all.append(block, got);
         for (std::size_t at = old;;) {
             const auto* nl = static_cast<const char*>(
                 std::memchr(t.all.data() + at, '\n', t.all.size() - at));
@@ -393,8 +395,22 @@ std::optional<LogFormat> parse_log_format(const std::string& s) {
 
 InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                       const LogReadOptions& o) {
+    // The bytes left in a seekable stream (a file), 0 when it cannot tell (a pipe).
+    std::size_t size_hint = 0;
+    if (in.good()) {
+        const auto here = in.tellg();
+        if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
+            const auto end = in.tellg();
+            if (end != std::istream::pos_type(-1) && end >= here)
+                size_hint = static_cast<std::size_t>(end - here);
+        }
+        in.clear();
+        in.seekg(here);
+        if (!in) // the stream cannot seek back: start from a clean state (nothing was read)
+            in.clear();
+    }
     LineReader reader(in, name);
-    const Text text = read_lines(reader);
+    const Text text = read_lines(reader, size_hint);
     const std::vector<std::string_view>& lines = text.lines;
     const Header h = scan_header(lines);
     if (h.header_line == 0) throw InputError({name, 0, 0, ""}, "no header row; expected a survey, displacement or a0a180 log");
