@@ -515,7 +515,7 @@ double relative_error_v30(std::int64_t n_samples, std::int64_t m) {
 //
 // Two passes over the record whatever d turns out to be: the line's sums, then for d = 0, 1 and
 // 2 at once the sums from which r1 follows (see SeriesMoments). (Testing one d at a time, a mean
-// pass and a lag-1 pass each, read the record up to 7 times; it is memory-bound.)
+// pass and a lag-1 pass each, read the record up to 7 times.)
 
 namespace {
 
