@@ -9,7 +9,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <limits>
 #include <numeric>
@@ -32,50 +31,22 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
-// All lines of `in`, read in blocks into one buffer (no copy per line) and split with
-// the shared line reader's rules: '\n' ends a line, one '\r' before it is dropped, a UTF-8 BOM
-// at the start of line 1 is dropped, a line over the cap is an error at its line (raised as
-// soon as the cap is passed, so a newline-free stream is never buffered whole).
+// All lines of `in` (the shared line reader's rules: line cap, '\r' and BOM dropped), kept in
+// one buffer, each followed by '\n': no allocation per line, and one block for a file whose
+// size is known.
 struct Text {
-    std::string all;                     // the input as read
+    std::string all;                     // the lines, each followed by '\n'
     std::vector<std::string_view> lines; // into `all`
 };
 Text read_lines(LineReader& in, std::size_t size_hint) {
     Text t;
-    t.all.reserve(size_hint); // one block for a file instead of a doubling buffer
+    t.all.reserve(size_hint);
     std::vector<std::pair<std::size_t, std::size_t>> spans;
-    const std::size_t cap = in.max_line();
-    std::int64_t line_no = 0;
-    auto line = [&](std::size_t a, std::size_t b) { // [a, b) without its '\n'
-        ++line_no;
-        if (b > a && t.all[b - 1] == '\r') --b;
-        if (b - a > cap) throw line_too_long(in.name(), line_no, cap);
-        if (line_no == 1 && b - a >= 3 && static_cast<unsigned char>(t.all[a]) == 0xEF &&
-            static_cast<unsigned char>(t.all[a + 1]) == 0xBB &&
-            static_cast<unsigned char>(t.all[a + 2]) == 0xBF)
-            a += 3;
-        spans.emplace_back(a, b - a);
-    };
-    // Through a 64 KiB block on the stack: a log of a few kB costs a few kB.
-    constexpr std::size_t kBlock = std::size_t{1} << 16;
-    char block[kBlock];
-    std::size_t start = 0; // of the line not yet complete
-    for (;;) {
-        const std::size_t old = t.all.size();
-        const std::size_t got = in.read_raw(block, kBlock);
-        t.all.append(block, got);
-        for (std::size_t at = old;;) {
-            const auto* nl = static_cast<const char*>(
-                std::memchr(t.all.data() + at, '\n', t.all.size() - at));
-            if (!nl) break;
-            const auto end = static_cast<std::size_t>(nl - t.all.data());
-            line(start, end);
-            start = at = end + 1;
-        }
-        if (t.all.size() - start > cap + 1) throw line_too_long(in.name(), line_no + 1, cap);
-        if (got == 0) break;
+    std::string_view l;
+    while (in.next(l)) {
+        spans.emplace_back(t.all.size(), l.size());
+        (t.all += l) += '\n';
     }
-    if (start < t.all.size()) line(start, t.all.size());
     t.lines.reserve(spans.size());
     for (const auto& [at, n] : spans) t.lines.emplace_back(t.all.data() + at, n);
     return t;
