@@ -110,21 +110,6 @@ std::size_t decode(const unsigned char *p, std::uint64_t first, std::size_t coun
     return count;
 }
 
-// Asks the kernel to allocate the pages of [p, p + bytes) now (on the calling thread), so that
-// the page faults of a long column are taken by several threads instead of by the first writer.
-void populate(void *p, std::size_t bytes) noexcept {
-#if defined(MADV_POPULATE_WRITE)
-    constexpr std::uintptr_t kPage = 4096;
-    const auto a = reinterpret_cast<std::uintptr_t>(p);
-    const std::uintptr_t first = (a + kPage - 1) & ~(kPage - 1), last = (a + bytes) & ~(kPage - 1);
-    if (last > first) // refused on kernels before 5.14: the writes fault the pages instead
-        (void)::madvise(reinterpret_cast<void *>(first), last - first, MADV_POPULATE_WRITE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
-
 } // namespace
 
 SensorLog read_binary_log(const std::string &path, const BinaryLogOptions &opt) {
@@ -183,7 +168,7 @@ SensorLog read_binary_log(const std::string &path, const BinaryLogOptions &opt) 
         for_each(slices * log.columns.size(), [&](std::size_t k) {
             auto *base = reinterpret_cast<unsigned char *>(log.columns[k / slices].values.data());
             const std::size_t off = (k % slices) * kSlice;
-            populate(base + off, std::min(kSlice, column_bytes - off));
+            populate_pages(base + off, std::min(kSlice, column_bytes - off));
         });
     for (LogColumn &c : log.columns)
         c.values.resize(static_cast<std::size_t>(frames));

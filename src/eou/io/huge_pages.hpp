@@ -13,6 +13,10 @@ namespace eou::io {
 // spans at least 4 MiB; nothing otherwise, or where the system has no such advice.
 void advise_huge_pages(const void *p, std::size_t bytes) noexcept;
 
+// Asks the kernel to allocate the pages of [p, p + bytes) now, on the calling thread (so that
+// several threads can take the page faults of one long array); nothing where it cannot.
+void populate_pages(void *p, std::size_t bytes) noexcept;
+
 // v.reserve(n), with the new storage advised as above before anything is written to it.
 template <class T> void reserve_huge(std::vector<T> &v, std::size_t n) {
     if (n <= v.capacity())
