@@ -978,13 +978,14 @@ TEST(AllanLib, DatasheetFiguresConvertUnits) {
     EXPECT_FALSE(eou::allan::datasheet_figures({}, 1, true).random_walk.has_value());
 }
 
-TEST(AllanLib, FusedNoiseIdentificationEqualsOnePassPerFactor) {
-    // White phase, white rate (random-walk phase), random-walk rate (integrated twice) and a
-    // sum: every alpha from 2 to -2 and every differencing depth turn up.
-    std::mt19937_64 gen(4242);
+// Phase records of every noise type for the lag-1 tests: white phase, white rate (random-walk
+// phase), random-walk rate (integrated twice), their sum with the white phase scaled by
+// `white`, and random-walk phase with an offset of 10^6 and a constant rate (which the shift
+// and the fitted line must absorb): every alpha from 2 to -2 and every differencing depth.
+std::vector<std::vector<double>> noise_records(std::size_t n, std::uint64_t seed, double white) {
+    std::mt19937_64 gen(seed);
     std::normal_distribution<double> g(0.0, 1.0);
-    const std::size_t n = 100003; // not a multiple of the block or of the factors
-    std::vector<std::vector<double>> records(4, std::vector<double>(n));
+    std::vector<std::vector<double>> records(5, std::vector<double>(n));
     double x1 = 0, x2 = 0, v2 = 0;
     for (std::size_t i = 0; i < n; ++i) {
         records[0][i] = g(gen);
@@ -993,8 +994,15 @@ TEST(AllanLib, FusedNoiseIdentificationEqualsOnePassPerFactor) {
         v2 += g(gen);
         x2 += v2;
         records[2][i] = x2;
-        records[3][i] = records[0][i] * 50 + x1 + 1e-3 * x2;
+        records[3][i] = records[0][i] * white + x1 + 1e-3 * x2;
+        records[4][i] = 1e6 + 25.0 * static_cast<double>(i) + x1;
     }
+    return records;
+}
+
+TEST(AllanLib, FusedNoiseIdentificationEqualsOnePassPerFactor) {
+    // 100003 points: not a multiple of the block or of the factors.
+    const auto records = noise_records(100003, 4242, 50);
     std::vector<std::int64_t> factors;
     for (std::int64_t m = 1; m <= 4000; m = m < 10 ? m + 1 : m * 3 / 2)
         factors.push_back(m);
@@ -1059,30 +1067,23 @@ TEST(AllanLib, OnePassNoiseIdentificationEqualsTheStagedTest) {
     // The one-pass sums (shifted raw moments for d = 0, 1, 2 at once) against the stored, staged
     // computation: the same alpha at every factor, on records of every noise type, with a large
     // offset and drift added (which the shift and the fitted line must absorb).
-    std::mt19937_64 gen(99);
-    std::normal_distribution<double> g(0.0, 1.0);
-    const std::size_t n = 60001;
-    std::vector<std::vector<double>> records(5, std::vector<double>(n));
-    double x1 = 0, x2 = 0, v2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        records[0][i] = g(gen);
-        x1 += g(gen);
-        records[1][i] = x1;
-        v2 += g(gen);
-        x2 += v2;
-        records[2][i] = x2;
-        records[3][i] = records[0][i] * 30 + x1 + 1e-3 * x2;
-        records[4][i] = 1e6 + 25.0 * static_cast<double>(i) + x1; // offset and constant rate
-    }
+    // Both the one-factor form and the fused sweep (its vector lanes) are compared.
+    const auto records = noise_records(60001, 99, 30);
+    std::vector<std::int64_t> factors;
+    for (std::int64_t m = 1; m <= 2000; m = m < 8 ? m + 1 : m * 5 / 4)
+        factors.push_back(m);
     int compared = 0, seen[5] = {0, 0, 0, 0, 0};
-    for (const auto &x : records)
-        for (std::int64_t m = 1; m <= 2000; m = m < 8 ? m + 1 : m * 5 / 4) {
-            const auto want = staged_noise_id(x, m);
-            ASSERT_EQ(eou::allan::identify_noise(x, m), want) << "m = " << m;
+    for (const auto &x : records) {
+        const auto fused = eou::allan::identify_noise_all(x, factors);
+        for (std::size_t k = 0; k < factors.size(); ++k) {
+            const auto want = staged_noise_id(x, factors[k]);
+            ASSERT_EQ(eou::allan::identify_noise(x, factors[k]), want) << "m = " << factors[k];
+            ASSERT_EQ(fused[k], want) << "fused, m = " << factors[k];
             ++compared;
             if (want)
                 ++seen[*want + 2];
         }
+    }
     EXPECT_GT(compared, 150);
     for (int a = 0; a < 5; ++a)
         EXPECT_GT(seen[a], 0) << "alpha " << a - 2 << " never identified: the test covers less";
