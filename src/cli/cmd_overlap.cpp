@@ -5,6 +5,7 @@
 #include "cli/tolerance_options.hpp"
 #include "cli/well_options.hpp"
 
+#include "eou/compare.hpp"
 #include "eou/error.hpp"
 #include "eou/io/atomic_file.hpp"
 #include "eou/io/compass_ipm.hpp"
@@ -32,61 +33,50 @@ struct OverlapCliOptions {
     ToleranceOptions policy;
 };
 
-// --tolerance: every column judged as `eou compare` judges a survey (run_well's rows through
-// ToleranceCheck); the design of a column is vertical below its head (--spacing or
-// --head-offsets place the design heads; each survey is relative to its own head).
-bool judge_columns(const OverlapCliOptions &o, Context &ctx, std::vector<std::string> &comments) {
+// --tolerance: every column judged as `eou compare` judges a survey (compare_one on the surveys
+// the run holds; a survey given as "-" is not read twice); the design of a column is vertical
+// below its head (--spacing or --head-offsets place the design heads; each survey is relative
+// to its own head).
+bool judge_columns(const OverlapCliOptions &o, const OverlapRun &run,
+                   std::vector<std::string> &comments) {
     if (o.tolerances.empty())
         return true;
     std::vector<Tolerance> tol;
     for (const auto &t : o.tolerances)
         tol.push_back(parse_tolerance(t));
     const ToleranceRule rule{o.policy.parsed_policy(), HorizontalMetric::SemiMajor};
-    const ToolModel model = io::load_model_file(o.in.model);
     std::string ts;
     for (const auto &t : tol)
         ts += (ts.empty() ? "" : ", ") + t.text;
     comments.push_back("tolerances: " + ts + "; policy: " + policy_description(rule));
+    CompareOptions co;
+    co.sigma = o.in.sigma;
+    co.metric = rule.metric;
+    co.policy = rule.policy;
+    co.cli = o.in.well.parameters();
+    co.time = o.in.well.time_base();
     bool all = true;
-    for (std::size_t i = 0; i < o.in.surveys.size(); ++i) {
-        const io::SurveyReadResult read =
-            io::read_survey_csv_file(o.in.surveys[i], ctx.in, o.in.well.read_options());
-        RunSettings rs;
-        rs.cli = o.in.well.parameters();
-        rs.sigma = o.in.sigma;
-        rs.ellipsoid = false;
-        rs.propagation.time = o.in.well.time_base();
-        // Block by block: the check keeps running maxima, not the rows.
-        if (read.survey.size() == 0)
-            throw InputError({read.survey.source, 0, 0, ""}, "the survey has no stations");
-        const WellTools tools(model);
-        SurveyStations stations(read.survey);
-        WellRun run(tools, stations, rs);
-        ToleranceCheck check(tol, rule);
-        WellRun::Block b;
-        while (run.next(b))
-            for (const StationRow &row : b.rows)
-                check.add(row);
-        const std::size_t w = check.worst_tolerance();
+    for (std::size_t i = 0; i < run.surveys.size(); ++i) {
+        const CompareRow r = compare_one(*run.tools, run.surveys[i], tol, co);
         std::string line = "column " + std::to_string(i + 1) + " tolerances (" +
                            std::string(policy_name(rule.policy)) + "): ";
-        if (check.pass()) {
+        if (r.pass) {
             line += "PASS";
         } else {
             all = false;
             line += "FAIL";
-            if (const auto md = check.first_exceeded_md())
-                line += " first exceeded at MD " + io::number_text(*md, 10) + " m";
+            if (r.first_exceeded_md)
+                line += " first exceeded at MD " + io::number_text(*r.first_exceeded_md, 10) + " m";
             // Outside the model's validity the tolerance is not shown to hold (gyro-model.md §6).
-            if (check.outside_validity() > 0)
-                line += std::string(check.first_exceeded_md() ? ";" : ":") + " " +
-                        std::to_string(check.outside_validity()) +
+            if (r.outside_validity > 0)
+                line += std::string(r.first_exceeded_md ? ";" : ":") + " " +
+                        std::to_string(r.outside_validity) +
                         " station(s) outside the model's validity (" +
-                        ValidityCheck::names(check.outside_flags()) + ") from MD " +
-                        io::number_text(*check.first_outside_md(), 10) + " m";
+                        ValidityCheck::names(r.outside_flags) + ") from MD " +
+                        io::number_text(*r.first_outside_md, 10) + " m";
         }
-        line += "; worst utilisation " + io::number_text(check.worst(), 4) +
-                (w == std::string::npos ? "" : " (" + tol[w].text + ")");
+        line += "; worst utilisation " + io::number_text(r.worst, 4) +
+                (r.worst_tolerance.empty() ? "" : " (" + r.worst_tolerance + ")");
         comments.push_back(line);
     }
     return all;
@@ -96,7 +86,7 @@ int execute(const OverlapCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
     OverlapRun run = run_overlap(o.in, ctx, true); // streamed: the columns are not held
     std::vector<std::string> comments;
-    const bool columns_pass = judge_columns(o, ctx, comments);
+    const bool columns_pass = judge_columns(o, run, comments);
     io::AtomicFile file(o.output, ctx.out);
     write_overlap_table(file.stream(), run, format, comments);
     file.commit();

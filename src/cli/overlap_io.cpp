@@ -157,6 +157,7 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
         run.tools = std::make_unique<WellTools>(model);
         std::vector<std::string> not_cancelled;
         std::size_t rows_before = 0;
+        std::string non_finite; // the first non-finite cell's message
         for (std::size_t i = 0; i < in.surveys.size(); ++i) {
             io::SurveyReadResult read =
                 io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
@@ -173,15 +174,15 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
             std::vector<std::string> warnings_a, warnings_b;
             run.p_below.emplace_back();
             const auto check = [&](const OverlapRow &r) {
-                if (!run.non_finite.empty())
+                if (!non_finite.empty())
                     return;
                 const double cells[] = {r.md, r.planned_distance, r.distance, r.planned_overlap,
                                         r.overlap, r.sigma_distance,
                                         r.sigma_overlap ? *r.sigma_overlap : 0.0, r.rel.nn,
                                         r.rel.ee, r.rel.ne, r.p_below};
-                for (std::size_t j = 0; j < std::size(cells) && run.non_finite.empty(); ++j)
+                for (std::size_t j = 0; j < std::size(cells) && non_finite.empty(); ++j)
                     if (!std::isfinite(cells[j]))
-                        run.non_finite = non_finite_message(j + 1, rows_before + 1);
+                        non_finite = non_finite_message(j + 1, rows_before + 1);
                 ++rows_before;
             };
             run.pairs.push_back(stream_overlap_pair(run.inputs[i - 1], i - 1, run.inputs[i], i, o,
@@ -199,6 +200,10 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
             ctx.warn("term " + c +
                      " is global but not one error vector per station (section-split "
                      "or random walk); treated as independent between columns (conservative)");
+        // Every user of the run (the table, the report) stops here: a verdict or a plot of a
+        // non-finite number would be wrong (io::write_table's check and message).
+        if (!non_finite.empty())
+            throw NumericError(non_finite);
     }
 
     auto &h = run.header;
@@ -249,10 +254,7 @@ void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format fo
             row.emplace_back(v);
         row.emplace_back(static_cast<std::int64_t>(r.p_below > 1.0 - run.options.confidence));
     };
-    const bool streamed = !run.inputs.empty();
-    // Nothing is written when a number is not finite (io::write_table's check and message).
-    if (streamed && !run.non_finite.empty())
-        throw NumericError(run.non_finite);
+    const bool streamed = !run.inputs.empty(); // non-finite cells were refused by run_overlap
     std::size_t i = 0;
     for (const auto &p : run.pairs)
         for (const auto &r : p.rows) {

@@ -40,19 +40,18 @@ struct OverlapRun {
     std::vector<OverlapColumn> columns;   // held (not streamed)
     std::vector<OverlapPairResult> pairs; // rows held only when not streamed
     // Streamed: the model, the surveys and each column's inputs, kept for the second pass of
-    // write_overlap_table; each pair's p_below by row (8 B per common depth); the message of the
-    // first non-finite cell, thrown before anything is written.
+    // write_overlap_table; each pair's p_below by row (8 B per common depth).
     std::unique_ptr<ToolModel> model;
     std::unique_ptr<WellTools> tools;
     std::vector<Survey> surveys;
     std::vector<OverlapColumnInput> inputs;
     std::vector<std::vector<double>> p_below;
-    std::string non_finite;
     std::vector<std::string> header; // version, model, surveys, geometry, sigma, units
     std::string model_name;
 };
 
-// Reads everything and checks every adjacent pair. Throws InputError/ModelError on bad input.
+// Reads everything and checks every adjacent pair. Throws InputError/ModelError on bad input,
+// and NumericError (streamed) when a cell of the table would not be finite.
 // `stream`: the columns are not held, only the surveys (stream_overlap_pair, overlap.hpp), and
 // pairs have no rows; write_overlap_table computes them again as it writes (same bytes).
 OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream = false);

@@ -460,6 +460,12 @@ cases:
     args: [overlap, -m, models/rst-inclinometer-probe.yaml, -s, tests/data/tolerance/column-1in56.csv, -s, tests/data/tolerance/column-1in56.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=1:75"]
     exit: 1
     stdout_contains: ["# column 1 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# pair 1-2: PASS"]
+  # A column read from stdin is judged from the survey the run holds (stdin is read once).
+  - name: overlap-judges-a-column-from-stdin
+    args: [overlap, -m, models/rst-inclinometer-probe.yaml, -s, "-", -s, tests/data/tolerance/column-1in56.csv, --spacing, 0.5m, --diameter, 0.88m, --min-overlap, 0.1m, -t, "h=1:75"]
+    stdin: "# hole: C7\n# A soil-mixing column leaning 1:56 towards azimuth 45 (constant inclination atan(1/56)) below a vertical first interval; 20 m, stations every 0.5 m.\nmd,inc,azi\n0,0.000000,45\n0.5,1.023030,45\n1,1.023030,45\n1.5,1.023030,45\n2,1.023030,45\n2.5,1.023030,45\n3,1.023030,45\n3.5,1.023030,45\n4,1.023030,45\n4.5,1.023030,45\n5,1.023030,45\n5.5,1.023030,45\n6,1.023030,45\n6.5,1.023030,45\n7,1.023030,45\n7.5,1.023030,45\n8,1.023030,45\n8.5,1.023030,45\n9,1.023030,45\n9.5,1.023030,45\n10,1.023030,45\n10.5,1.023030,45\n11,1.023030,45\n11.5,1.023030,45\n12,1.023030,45\n12.5,1.023030,45\n13,1.023030,45\n13.5,1.023030,45\n14,1.023030,45\n14.5,1.023030,45\n15,1.023030,45\n15.5,1.023030,45\n16,1.023030,45\n16.5,1.023030,45\n17,1.023030,45\n17.5,1.023030,45\n18,1.023030,45\n18.5,1.023030,45\n19,1.023030,45\n19.5,1.023030,45\n20,1.023030,45\n"
+    exit: 1
+    stdout_contains: ["# column 1 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# column 2 tolerances (as-built): FAIL first exceeded at MD 1 m; worst utilisation 1.334 (h=1:75)", "# pair 1-2: PASS"]
   # --- inclinometer logs (docs/inclinometer.md): N readings are N intervals ---
   - name: batch-a0a180-and-displacement-agree
     args: [batch, tests/data/inclinometer-forms, --out-dir, "{tmp}/out", -m, models/rst-inclinometer-probe.yaml]
