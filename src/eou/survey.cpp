@@ -48,7 +48,8 @@ double wrap_pi(double x) {
 double wrap_two_pi(double x) {
     const double two_pi = 2.0 * units::kPi;
     const double turns = x / two_pi;
-    if (x >= 0 && turns < 1.0) return x; // the usual case, as below with floor() = 0
+    if (x > 0 && turns < 1.0) return x; // the usual case, as below with floor() = 0 (not -0.0,
+                                        // which the general path returns as +0.0)
     double r = x - two_pi * std::floor(turns);
     return r >= two_pi ? 0.0 : r;
 }

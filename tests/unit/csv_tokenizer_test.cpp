@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <charconv>
 #include <memory>
+#include <random>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -141,6 +142,41 @@ TEST(CsvTokenizer, NumbersAcceptedExactlyAsFromChars) {
         if (ok && !std::isnan(want)) {
             EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << c;
         }
+    }
+}
+
+// The plain-decimal fast path of parse_number_prefix (what loggers write: sign, digits, point,
+// digits) against std::from_chars bit for bit: random decimals of 1-20 digits with the point
+// anywhere, values around 2^53 (where the exact division stops being allowed) and zeros, each
+// read as a whole field and as the prefix of a field.
+TEST(CsvTokenizer, PlainDecimalsBitForBitAsFromChars) {
+    std::mt19937_64 gen(5);
+    std::vector<std::string> cases = {"9007199254740992", "9007199254740993", "9007199254740991",
+                                      "900719925474099.3", "0.9007199254740993", "-0",
+                                      "-0.000", "00000000000000000001", "1234567890123456789",
+                                      "12345678901234567890", "0.1", "-0.3", "123456.7890123"};
+    for (int i = 0; i < 200000; ++i) {
+        const int digits = 1 + static_cast<int>(gen() % 20);
+        std::string t = gen() % 2 ? "-" : "";
+        const int point = static_cast<int>(gen() % static_cast<unsigned>(digits + 1));
+        for (int d = 0; d < digits; ++d) {
+            if (d == point && d > 0)
+                t += '.';
+            t += static_cast<char>('0' + gen() % 10);
+        }
+        cases.push_back(t);
+    }
+    for (const std::string &c : cases) {
+        double want = 0;
+        const auto r = std::from_chars(c.data(), c.data() + c.size(), want);
+        ASSERT_EQ(r.ec, std::errc()) << c;
+        double got = -7, whole = -7;
+        const std::string field = c + ",1";
+        const char *end = eou::io::parse_number_prefix(field.data(), field.data() + field.size(), got);
+        ASSERT_EQ(end, field.data() + c.size()) << c;
+        ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << c;
+        ASSERT_TRUE(eou::io::parse_number(c, whole)) << c;
+        ASSERT_EQ(std::memcmp(&whole, &want, sizeof whole), 0) << c;
     }
 }
 

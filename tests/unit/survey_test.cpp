@@ -21,6 +21,10 @@ TEST(Survey, WrapPi) {
     EXPECT_DOUBLE_EQ(wrap_pi(-units::kPi), -units::kPi);
     EXPECT_DOUBLE_EQ(wrap_two_pi(-units::kPi / 2), 3 * units::kPi / 2);
     EXPECT_DOUBLE_EQ(wrap_two_pi(2 * units::kPi), 0.0);
+    // Values already in [0, 2 pi) come back as they are; -0 as +0 (its sign would reach atan2).
+    EXPECT_EQ(wrap_two_pi(1.25), 1.25);
+    EXPECT_FALSE(std::signbit(wrap_two_pi(-0.0)));
+    EXPECT_FALSE(std::signbit(wrap_two_pi(0.0)));
 }
 
 // Zero dogleg: a straight line at I = 30, A = 60 over 100 m:

@@ -244,6 +244,8 @@ constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
 // arithmetic in one 64-bit word: pairs of digits, then pairs of pairs, then the two halves (three
 // multiplications instead of a chain of eight).
 inline bool eight_digits(const char *p, std::uint64_t &value) {
+    if constexpr (std::endian::native != std::endian::little)
+        return false; // the byte arithmetic below reads the first digit as the lowest byte
     std::uint64_t c;
     std::memcpy(&c, p, 8);
     if (((c & 0xF0F0F0F0F0F0F0F0u) | (((c + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) >> 4)) !=
@@ -314,7 +316,9 @@ const char *parse_number_prefix(const char *first, const char *last, double &v) 
     const auto r = fast_float::from_chars(first, last, x);
     if (r.ec != std::errc())
         return nullptr;
-    if (x == 0 || std::isinf(x)) { // see parse_number
+    // fast_float rounds an out-of-range magnitude to 0 or inf where std::from_chars refuses
+    // it: defer to std::from_chars there, so both accept exactly the same text.
+    if (x == 0 || std::isinf(x)) {
         const auto q = std::from_chars(first, r.ptr, x);
         if (q.ec != std::errc() || q.ptr != r.ptr)
             return nullptr;
@@ -324,24 +328,8 @@ const char *parse_number_prefix(const char *first, const char *last, double &v) 
 }
 
 bool parse_number(std::string_view s, double &v) {
-    if (!s.empty() && s.front() == '+')
-        s.remove_prefix(1);
-    if (s.empty())
-        return false;
     const char *const first = s.data(), *const last = first + s.size();
-    double x;
-    const auto r = fast_float::from_chars(first, last, x);
-    if (r.ec != std::errc() || r.ptr != last)
-        return false;
-    // fast_float rounds an out-of-range magnitude to 0 or inf where std::from_chars refuses
-    // it: defer to std::from_chars there, so both accept exactly the same text.
-    if (x == 0 || std::isinf(x)) {
-        const auto q = std::from_chars(first, last, x);
-        if (q.ec != std::errc() || q.ptr != last)
-            return false;
-    }
-    v = x;
-    return true;
+    return parse_number_prefix(first, last, v) == last && !s.empty();
 }
 
 } // namespace eou::io
