@@ -136,6 +136,15 @@ public:
         }
         // per_term[t][c][j], only when options.per_term.
         std::vector<std::array<const double*, 6>> per_term;
+        // Every term's covariance at station first + j (per-term order), only when
+        // options.per_term.
+        std::vector<Cov6> per_term_at(std::size_t j) const {
+            std::vector<Cov6> out;
+            out.reserve(per_term.size());
+            for (const auto& pt : per_term)
+                out.push_back({pt[0][j], pt[1][j], pt[2][j], pt[3][j], pt[4][j], pt[5][j]});
+            return out;
+        }
         // term_vector[t][c][j]: component c (N, E, V) of e for station first + j, only when
         // options.term_vectors; all three null for terms that are not one vector (random,
         // XCL, section-split or exact random-walk terms), see has_term_vector().

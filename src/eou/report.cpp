@@ -168,13 +168,8 @@ Run run_model(const WellTools &tools, const Survey &survey, const RunSettings &r
                 w.end_row();
             }
         }
-        if (b.raw.first + b.raw.count == n) {
-            const std::size_t j = b.raw.count - 1;
-            r.per_term_last.clear();
-            for (const auto &pt : b.raw.per_term)
-                r.per_term_last.push_back(
-                    {pt[0][j], pt[1][j], pt[2][j], pt[3][j], pt[4][j], pt[5][j]});
-        }
+        if (b.raw.first + b.raw.count == n)
+            r.per_term_last = b.raw.per_term_at(b.raw.count - 1);
     }
     r.warnings = run.warnings();
     for (std::size_t a = 0; a < 4; ++a)

@@ -416,13 +416,8 @@ WellResult run_well(const WellTools &tools, const Survey &survey, const RunSetti
     WellRun::Block b;
     while (run.next(b)) {
         res.rows.insert(res.rows.end(), b.rows.begin(), b.rows.end());
-        if (settings.propagation.per_term && b.raw.first + b.raw.count == survey.size()) {
-            const std::size_t j = b.raw.count - 1;
-            res.per_term_last.clear();
-            for (const auto &pt : b.raw.per_term)
-                res.per_term_last.push_back(
-                    {pt[0][j], pt[1][j], pt[2][j], pt[3][j], pt[4][j], pt[5][j]});
-        }
+        if (settings.propagation.per_term && b.raw.first + b.raw.count == survey.size())
+            res.per_term_last = b.raw.per_term_at(b.raw.count - 1);
     }
     res.warnings = run.warnings();
     return res;
