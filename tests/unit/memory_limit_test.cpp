@@ -191,17 +191,7 @@ private:
 
 // A straight survey of `n` stations, 1 m apart (about 15 bytes a row).
 std::string big_survey(const std::string &dir, std::size_t n) {
-    std::string text = "md,inc,azi\n";
-    text.reserve(n * 16 + 16);
-    char buf[32];
-    for (std::size_t i = 0; i < n; ++i) {
-        auto r = std::to_chars(buf, buf + sizeof buf, i);
-        text.append(buf, r.ptr);
-        text += i == 0 ? ",0,0\n" : ",12.5,45\n";
-    }
-    const std::string path = dir + "/big.csv";
-    write_file(path, text);
-    return path;
+    return eou::test::write_straight_survey(dir + "/big.csv", n, 1, "12.5,45");
 }
 
 std::vector<std::string> files_in(const std::string &dir) {

@@ -336,12 +336,8 @@ namespace {
 TEST(StreamingCli, MillionStationsRunUnderA64MegabyteLimit) {
     if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
     const std::string dir = eou::test::temp_dir();
-    std::string text = "md,inc,azi\n";
-    const int n = 1'000'000;
-    text.reserve(static_cast<std::size_t>(n) * 16);
-    for (int k = 0; k < n; ++k) text += std::to_string(k) + (k == 0 ? ",0,0\n" : ",12.5,45\n");
-    const std::string survey = dir + "/big.csv";
-    eou::test::write_file(survey, text);
+    const std::string survey =
+        eou::test::write_straight_survey(dir + "/big.csv", 1'000'000, 1, "12.5,45");
     const std::string cmd = "cd " + std::string(EOU_SOURCE_DIR) + " && EOU_MEMORY_LIMIT=64M " +
                             EOU_BINARY + " run -m models/iscwsa-mwd-rev4.yaml -s " + survey +
                             " --latitude 50 --btotal 50000 --dip 70 --declination 0 2> " + dir +
@@ -365,14 +361,10 @@ namespace {
 TEST(StreamingCli, MillionStationsCompareAndReportUnderAnEightyMegabyteLimit) {
     if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
     const std::string dir = eou::test::temp_dir();
-    std::string text = "# latitude_deg: 50\n# btotal_nT: 50000\n# dip_deg: 70\n"
-                       "# declination_deg: 0\nmd,inc,azi\n";
     const int n = 1'000'000;
-    text.reserve(static_cast<std::size_t>(n) * 16);
-    for (int k = 0; k < n; ++k) text += std::to_string(k) + (k == 0 ? ",0,0\n" : ",12.5,45\n");
-    const std::string survey = dir + "/big.csv";
-    eou::test::write_file(survey, text);
-    text = std::string();
+    const std::string survey = eou::test::write_straight_survey(
+        dir + "/big.csv", n, 1, "12.5,45",
+        "# latitude_deg: 50\n# btotal_nT: 50000\n# dip_deg: 70\n# declination_deg: 0\n");
     const std::string run = "cd " + std::string(EOU_SOURCE_DIR) + " && EOU_MEMORY_LIMIT=80M " +
                             EOU_BINARY + " ";
     int status = std::system((run + "compare -m models/iscwsa-mwd-rev4.yaml -s " + survey +
@@ -417,15 +409,10 @@ namespace {
 TEST(StreamingCli, OverlapOfTwo300kStationColumnsUnderAnEightyMegabyteLimit) {
     if (eou::cli::kAddressSanitizer) GTEST_SKIP() << "no memory limit under AddressSanitizer";
     const std::string dir = eou::test::temp_dir();
-    std::string text = "# latitude_deg: 60\n# btotal_nT: 50000\n# dip_deg: 72\n"
-                       "# declination_deg: -4\nmd,inc,azi\n";
     const int n = 300'000;
-    text.reserve(static_cast<std::size_t>(n) * 16);
-    for (int k = 0; k < n; ++k)
-        text += std::to_string(10 * k) + (k == 0 ? ",0,0\n" : ",0.5,45\n");
-    const std::string survey = dir + "/col.csv";
-    eou::test::write_file(survey, text);
-    text = std::string();
+    const std::string survey = eou::test::write_straight_survey(
+        dir + "/col.csv", n, 10, "0.5,45",
+        "# latitude_deg: 60\n# btotal_nT: 50000\n# dip_deg: 72\n# declination_deg: -4\n");
     const std::string cmd = "cd " + std::string(EOU_SOURCE_DIR) + " && EOU_MEMORY_LIMIT=80M " +
                             EOU_BINARY + " overlap -m models/iscwsa-mwd-rev5.yaml -s " +
                             survey + " -s " + survey + " --spacing 0.5m --diameter 0.88m "

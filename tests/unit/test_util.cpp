@@ -63,6 +63,20 @@ void write_file(const std::string& path, const std::string& text) {
     out << text;
 }
 
+std::string write_straight_survey(const std::string& path, std::size_t n, std::size_t md_step,
+                                  const std::string& inc_azi, const std::string& header) {
+    std::string text = header + "md,inc,azi\n";
+    text.reserve(text.size() + n * (12 + inc_azi.size()));
+    for (std::size_t k = 0; k < n; ++k) {
+        text += std::to_string(k * md_step);
+        text += ',';
+        text += k == 0 ? std::string("0,0") : inc_azi;
+        text += '\n';
+    }
+    write_file(path, text);
+    return path;
+}
+
 std::string temp_dir() {
     static std::atomic<int> counter{0};
     auto base = std::filesystem::temp_directory_path() /
