@@ -27,9 +27,7 @@ CompareRow compare_one(const WellTools& tools, const Survey& survey,
     rs.propagation.time = o.time;
     // Chunk by chunk over the survey in memory: the run holds no per-station arrays of its own,
     // and the tolerance check and the TD values need only the running state below.
-    if (survey.size() == 0)
-        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
-    SurveyStations stations(survey);
+    SurveyStations stations(survey); // refuses an empty survey
     WellRun run(tools, stations, rs);
     ToleranceCheck check(tolerances, {o.policy, o.metric}, design);
     const std::size_t n = survey.size();

@@ -119,9 +119,7 @@ OverlapColumn make_overlap_column(const WellTools &tools, const Survey &survey,
     rs.propagation.term_vectors = true;
     rs.ellipsoid = false;
     // Chunk by chunk over the survey in memory: no whole-survey geometry or positions.
-    if (survey.size() == 0)
-        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
-    SurveyStations stations(survey);
+    SurveyStations stations(survey); // refuses an empty survey
     WellRun run(tools, stations, rs);
     const std::size_t n = survey.size();
     col.md.resize(n);
@@ -249,9 +247,7 @@ void finish_pair(OverlapPairResult &res, const OverlapColumn &a, const OverlapCo
 class ColumnBlocks {
 public:
     explicit ColumnBlocks(const OverlapColumnInput &in)
-        : settings_(in.settings), stations_(*in.survey) {
-        if (in.survey->size() == 0)
-            throw InputError({in.survey->source, 0, 0, ""}, "the survey has no stations");
+        : settings_(in.settings), stations_(*in.survey) { // refuses an empty survey
         settings_.propagation.term_vectors = true;
         settings_.ellipsoid = false;
         run_.emplace(*in.tools, stations_, settings_);

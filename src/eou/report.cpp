@@ -113,9 +113,7 @@ Run run_model(const WellTools &tools, const Survey &survey, const RunSettings &r
               const ReportInputs &in, const DesignReference &design, const RunPlan &plan) {
     Run r;
     const std::size_t n = survey.size();
-    if (n == 0)
-        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
-    SurveyStations stations(survey);
+    SurveyStations stations(survey); // refuses an empty survey
     WellRun run(tools, stations, rs);
     for (const ErrorTerm *t : run.terms())
         r.term_codes.push_back(t->code);

@@ -209,6 +209,8 @@ struct WellRun::Impl {
 
 SurveyStations::SurveyStations(const Survey &s, std::size_t chunk)
     : survey_(s), chunk_(std::max<std::size_t>(1, chunk)) {
+    if (s.size() == 0)
+        throw InputError({s.source, 0, 0, ""}, "the survey has no stations");
     // Field by field: copying the survey and clearing its arrays would hold it twice.
     header_.source = s.source;
     header_.has_leg_column = s.has_leg_column;
@@ -385,8 +387,6 @@ void set_legs_from_column(WellTools &tools, const Survey &s) {
 }
 
 EndPosition end_position(const WellTools &tools, const Survey &survey, const RunSettings &settings) {
-    if (survey.size() == 0)
-        throw InputError({survey.source, 0, 0, ""}, "the survey has no stations");
     SurveyStations stations(survey, kStreamChunk);
     const WellTools &t = WellRun::Impl::checked(tools);
     WellPreparer prep(t.first_model(), stations.header(), settings.cli, settings.method,

@@ -100,6 +100,7 @@ public:
 class SurveyStations : public StationSource {
 public:
     static constexpr std::size_t kChunk = 4096; // stations per read
+    // Throws InputError for a survey without stations.
     explicit SurveyStations(const Survey& survey, std::size_t chunk = kChunk);
     const Survey& header() const override { return header_; }
     std::size_t read(Survey& chunk, std::size_t max) override;

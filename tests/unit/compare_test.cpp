@@ -1,6 +1,8 @@
 // eou compare: rows equal eou run; verdict at, just below and just above a limit;
 // depth-proportional limits; malformed tolerances exit 2.
 #include "eou/compare.hpp"
+#include "eou/error.hpp"
+#include "eou/run.hpp"
 #include "eou/io/ipm_yaml.hpp"
 #include "eou/io/survey_csv.hpp"
 #include "test_util.hpp"
@@ -9,6 +11,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace {
@@ -105,3 +108,24 @@ TEST(Compare, SurveyWarningOncePerSurvey) {
 }
 
 } // namespace
+
+// A survey without stations is refused by name wherever a well is run chunk by chunk over it
+// (SurveyStations: compare, report, overlap, end_position), not propagated into empty output.
+TEST(Compare, SurveyWithoutStationsIsAnInputError) {
+    const eou::ToolModel m = eou::io::load_ipm_yaml_file(source_path("models/stim300.yaml"));
+    eou::Survey empty;
+    empty.source = "empty.csv";
+    for (const auto& call : std::vector<std::function<void()>>{
+             [&] { (void)eou::compare_one(m, empty, {eou::parse_tolerance("h=1:75")}, {}); },
+             [&] { (void)eou::end_position(eou::WellTools(m), empty, {}); },
+             [&] { eou::SurveyStations s(empty); }}) {
+        try {
+            call();
+            ADD_FAILURE() << "an empty survey was accepted";
+        } catch (const eou::InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("empty.csv: the survey has no stations"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}
