@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace {
 
@@ -195,6 +197,40 @@ TEST(InclinometerReader, ChecksumStatisticsAndFlaggedOutlier) {
     EXPECT_NEAR(std::sin(log.interval_inc[11]), 0.02, kTol) << "the checksum does not enter the tilt";
     EXPECT_EQ(log.warnings.size(), 1u);
     EXPECT_NE(log.warnings[0].find("c.csv:13"), std::string::npos) << log.warnings[0];
+}
+
+// Every checksum is exactly -7 in the file (A0 = a - 6, A180 = -a - 1, two decimals), but the
+// sums of the two doubles differ from -7 by a few ulps. That is rounding of the decimal
+// readings, not a spread of the probe: σ is 0 and nothing is flagged. (Flagging at 3·σ of the
+// rounding noise marked about half such a log.) With one reading off by 0.01 the σ is real
+// and only that reading lies beyond 3σ.
+TEST(InclinometerReader, ChecksumRoundingIsNotSpread) {
+    auto log_text = [](int outlier) {
+        std::string s = "# hole: R\ndepth,A0,A180,B0,B180\n";
+        char row[96];
+        for (int k = 1; k <= 400; ++k) {
+            const double a = 80 * std::sin(0.01 * k), b = 40 * std::cos(0.013 * k);
+            std::snprintf(row, sizeof row, "%.1f,%.2f,%.2f,%.2f,%.2f\n", 0.5 * k, a - 6,
+                          -a - 1 + (k == outlier ? 0.01 : 0.0), b + 3, -b + 2);
+            s += row;
+        }
+        return s;
+    };
+    std::istringstream in(log_text(0));
+    const InclinometerLog log = read_inclinometer_log(in, "r.csv");
+    EXPECT_NEAR(log.checksum_a.mean, -7.0, 1e-12);
+    EXPECT_NEAR(log.checksum_b.mean, 5.0, 1e-12);
+    EXPECT_EQ(log.checksum_a.sigma, 0.0);
+    EXPECT_EQ(log.checksum_b.sigma, 0.0);
+    EXPECT_EQ(log.flagged, 0u);
+    EXPECT_TRUE(log.warnings.empty()) << log.warnings.front();
+
+    std::istringstream in2(log_text(100));
+    const InclinometerLog one = read_inclinometer_log(in2, "r.csv");
+    EXPECT_GT(one.checksum_a.sigma, 0.0);
+    EXPECT_EQ(one.checksum_b.sigma, 0.0);
+    EXPECT_EQ(one.flagged, 1u);
+    EXPECT_EQ(one.flags[100], "checksum-A") << "the foot of reading 100's interval";
 }
 
 // The same hole as N = 50 A0/A180 readings (0.5 .. 25 m, wheel base 0.5 m, depth at the top

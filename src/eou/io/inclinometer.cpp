@@ -496,27 +496,49 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                     " > 1; check --probe-constant (" + fmt(o.probe_constant) + ")");
     }
     throw_if(errors);
-    // Checksum statistics per axis.
-    auto stats = [&](int i0, int i1) {
-        ChecksumStats cs;
-        cs.count = n;
-        double sum = 0;
-        for (const auto& r : rows) sum += r.v[i0] + r.v[i1];
-        cs.mean = sum / static_cast<double>(n);
-        double ss = 0;
-        for (const auto& r : rows) ss += std::pow(r.v[i0] + r.v[i1] - cs.mean, 2);
-        cs.sigma = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
-        return cs;
+    // Checksum statistics per axis. The checksum c = A0 + A180 of two decimal readings carries
+    // their rounding to binary, up to about eps·(|A0| + |A180|); a spread within that bound is
+    // the arithmetic's, not the probe's. A log whose checksums are equal as written has σ = 0
+    // (nothing flagged), and no reading is flagged by less than that bound. The mean is a
+    // compensated (Neumaier) sum, so its own rounding stays within the bound at any length.
+    struct Axis {
+        ChecksumStats stats;
+        double noise = 0; // rounding bound of a checksum and the mean, probe units
     };
-    log.checksum_a = stats(1, 2);
-    log.checksum_b = stats(3, 4);
+    auto stats = [&](int i0, int i1) {
+        Axis a;
+        a.stats.count = n;
+        double sum = 0, carry = 0, scale = 0;
+        for (const auto& r : rows) {
+            const double c = r.v[i0] + r.v[i1];
+            const double t = sum + c;
+            carry += std::abs(sum) >= std::abs(c) ? (sum - t) + c : (c - t) + sum;
+            sum = t;
+            scale = std::max(scale, std::abs(r.v[i0]) + std::abs(r.v[i1]));
+        }
+        a.stats.mean = (sum + carry) / static_cast<double>(n);
+        double ss = 0;
+        for (const auto& r : rows) {
+            const double d = r.v[i0] + r.v[i1] - a.stats.mean;
+            ss += d * d;
+        }
+        a.noise = 4 * std::numeric_limits<double>::epsilon() * (scale + std::abs(a.stats.mean));
+        const double sigma = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
+        a.stats.sigma = sigma > a.noise ? sigma : 0.0;
+        return a;
+    };
+    const Axis ca = stats(1, 2), cb = stats(3, 4);
+    log.checksum_a = ca.stats;
+    log.checksum_b = cb.stats;
+    const auto beyond = [&](const Axis& a, double c) {
+        const double dev = std::abs(c - a.stats.mean);
+        return a.stats.sigma > 0 && dev > o.checksum_limit * a.stats.sigma && dev > a.noise;
+    };
     log.flags.assign(n, "");
     for (std::size_t k = 0; k < n; ++k) {
         const auto& v = rows[k].v;
-        const bool fa = log.checksum_a.sigma > 0 &&
-                        std::abs(v[1] + v[2] - log.checksum_a.mean) > o.checksum_limit * log.checksum_a.sigma;
-        const bool fb = log.checksum_b.sigma > 0 &&
-                        std::abs(v[3] + v[4] - log.checksum_b.mean) > o.checksum_limit * log.checksum_b.sigma;
+        const bool fa = beyond(ca, v[1] + v[2]);
+        const bool fb = beyond(cb, v[3] + v[4]);
         if (fa || fb) {
             log.flags[k] = fa && fb ? "checksum-A+B" : fa ? "checksum-A" : "checksum-B";
             ++log.flagged;
