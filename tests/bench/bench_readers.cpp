@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <istream>
+#include <random>
 #include <streambuf>
 #include <string>
 
@@ -34,14 +35,18 @@ std::string survey_text(int n) {
     return s;
 }
 
-// An A0/A180 inclinometer log (scripts/make-logs --format a0a180): readings every 0.5 m.
+// An A0/A180 inclinometer log as scripts/make-logs --format a0a180 writes it: readings every
+// 0.5 m, G = 25000, a bias per axis and 2 probe units of noise on every reading (so about 0.3 %
+// of the checksums lie beyond 3 sigma and are flagged, with a warning each, as in a real log).
 std::string a0a180_text(int n) {
     std::string s = "# hole: H1\n# interval: 0.5 m\ndepth,A0,A180,B0,B180\n";
     char row[96];
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> noise(0.0, 2.0);
     for (int k = 1; k <= n; ++k) {
-        const double a = 80 * std::sin(0.01 * k), b = 40 * std::cos(0.013 * k);
-        std::snprintf(row, sizeof row, "%.1f,%.2f,%.2f,%.2f,%.2f\n", 0.5 * k, a - 6, -a - 1, b + 3,
-                      -b + 2);
+        const double a = 75 * std::sin(0.01 * k), b = 40 * std::cos(0.013 * k);
+        std::snprintf(row, sizeof row, "%.1f,%.2f,%.2f,%.2f,%.2f\n", 0.5 * k, a + 6 + noise(rng),
+                      -a + 6 + noise(rng), b - 3 + noise(rng), -b - 3 + noise(rng));
         s += row;
     }
     return s;

@@ -333,6 +333,46 @@ TEST(InclinometerReader, SeekableAndUnseekableStreamsReadTheSame) {
     }
 }
 
+// Rows are read in place when their numbers are plain and by the general field splitter
+// otherwise; both read the same values. Tab-delimited: blanks around a number are allowed, but
+// a tab is the delimiter, so an empty field is an error at its column, not the next field's
+// value (a row one field short would otherwise read shifted). Extra fields after the last
+// column read are ignored.
+TEST(InclinometerReader, PlainAndGeneralRowsReadTheSame) {
+    const std::string plain = "depth,A0,A180,B0,B180\n0.5,12.5,-10.5,3,-1\n1.0,20,-18,4,-2\n";
+    const std::string mixed = "depth\tA0\tA180\tB0\tB180\tnote\n"
+                              "0.5\t 12.5 \t-10.5\t3\t-1\t\"a, b\"\n"
+                              "\"1.0\"\t20\t-18\t4\t-2\n";
+    std::istringstream a(plain), b(mixed);
+    const InclinometerLog la = read_inclinometer_log(a, "a.csv");
+    try {
+        read_inclinometer_log(b, "b.csv");
+        FAIL() << "a quoted depth is not a number";
+    } catch (const eou::InputError& e) {
+        EXPECT_EQ(e.where().line, 3);
+        EXPECT_EQ(e.where().column, 1);
+    }
+    std::istringstream c("depth\tA0\tA180\tB0\tB180\tnote\n"
+                         "0.5\t 12.5 \t-10.5\t3\t-1\t\"a, b\"\n"
+                         "1.0 \t20\t-18\t4\t-2\n");
+    const InclinometerLog lc = read_inclinometer_log(c, "c.csv");
+    ASSERT_EQ(la.survey.size(), lc.survey.size());
+    for (std::size_t k = 0; k < la.survey.size(); ++k) {
+        EXPECT_EQ(la.survey.md[k], lc.survey.md[k]);
+        EXPECT_EQ(la.survey.inc[k], lc.survey.inc[k]);
+        EXPECT_EQ(la.survey.azi[k], lc.survey.azi[k]);
+    }
+    std::istringstream empty("depth\tA0\tA180\tB0\tB180\tnote\n0.5\t12\t\t3\t-1\t7\n");
+    try {
+        read_inclinometer_log(empty, "e.csv");
+        FAIL() << "an empty A180 field";
+    } catch (const eou::InputError& e) {
+        EXPECT_EQ(e.where().line, 2);
+        EXPECT_EQ(e.where().column, 8) << e.what();
+        EXPECT_NE(std::string(e.what()).find("'A180'"), std::string::npos) << e.what();
+    }
+}
+
 TEST(InclinometerReader, ErrorsCarryFileAndLine) {
     std::istringstream bad("depth_m,A_mm,B_mm\n0,0,0\n0.5,1..2,0\n1.0,0,x\n");
     try {

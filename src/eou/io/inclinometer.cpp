@@ -1,6 +1,8 @@
 #include "eou/io/inclinometer.hpp"
 #include "eou/io/text.hpp"
 
+#include "eou/io/huge_pages.hpp"
+
 #include "eou/io/survey_csv.hpp"
 #include "eou/units.hpp"
 
@@ -9,7 +11,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <memory>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -31,33 +34,42 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
-// All lines of `in` (the shared line reader's rules: line cap, '\r' and BOM dropped), kept in
-// one buffer, each followed by '\n': no allocation per line, and one block for a file whose
-// size is known.
-struct Text {
-    std::string all;                     // the lines, each followed by '\n'
-    std::vector<std::string_view> lines; // into `all`
-};
-Text read_lines(LineReader& in, std::size_t size_hint) {
-    Text t;
-    t.all.reserve(size_hint);
-    std::vector<std::pair<std::size_t, std::size_t>> spans;
+// The lines of a log up to and including its header row (the first line that is neither blank
+// nor a '#' comment), or all of them when there is none, read with the shared line reader's
+// rules (line cap, '\r' and BOM dropped). The data rows are then read from the same reader.
+std::vector<std::string> read_head(LineReader& in) {
+    std::vector<std::string> head;
     std::string_view l;
     while (in.next(l)) {
-        spans.emplace_back(t.all.size(), l.size());
-        (t.all += l) += '\n';
+        head.emplace_back(l);
+        const std::string_view t = trim_view(l);
+        if (!t.empty() && t[0] != '#') break;
     }
-    t.lines.reserve(spans.size());
-    for (const auto& [at, n] : spans) t.lines.emplace_back(t.all.data() + at, n);
-    return t;
+    return head;
 }
 
-// An istream over text held elsewhere (no copy of it).
-struct ViewBuf : std::streambuf {
-    explicit ViewBuf(const std::string& s) {
-        char* p = const_cast<char*>(s.data()); // read only: the get area is never written
-        setg(p, p, p + s.size());
+// An istream's buffer giving the head lines (each followed by '\n') and then the rest of the
+// reader's input as it comes: a survey-format log goes to the survey reader without a copy.
+class HeadThenRest : public std::streambuf {
+public:
+    HeadThenRest(const std::vector<std::string>& head, LineReader& rest) : rest_(rest) {
+        for (const std::string& l : head) (head_ += l) += '\n';
+        setg(head_.data(), head_.data(), head_.data() + head_.size());
     }
+
+protected:
+    int_type underflow() override {
+        if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+        const std::size_t got = rest_.read_raw(block_, sizeof block_);
+        if (got == 0) return traits_type::eof();
+        setg(block_, block_, block_ + got);
+        return traits_type::to_int_type(*gptr());
+    }
+
+private:
+    LineReader& rest_;
+    std::string head_;
+    char block_[64 * 1024];
 };
 
 std::string stem(const std::string& path) {
@@ -81,10 +93,6 @@ std::string normalise(const std::string& raw) {
 }
 
 bool starts_with(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
-struct Lines {
-    std::vector<std::string> text;
-};
-
 struct Header {
     std::vector<std::pair<std::string, std::string>> metadata;
     std::vector<std::string> columns; // normalised
@@ -92,7 +100,7 @@ struct Header {
     char delim = ',';
 };
 
-Header scan_header(const std::vector<std::string_view>& lines) {
+Header scan_header(const std::vector<std::string>& lines) {
     Header h;
     for (std::size_t i = 0; i < lines.size(); ++i) {
         const std::string t = trim(lines[i]);
@@ -199,19 +207,55 @@ struct Row {
     std::array<double, kMaxCols> v;
 };
 
-// Reads the numeric rows of `cols` (indices into the header). Collects errors.
-std::vector<Row> read_rows(const std::vector<std::string_view>& lines, const Header& h,
-                           const std::vector<int>& cols, const std::vector<std::string>& names,
-                           const std::string& file, std::vector<InputError>& errors) {
+// The usual row read in place: the asked columns are plain numbers (spaces or tabs around them
+// allowed, the delimiter excepted) and the fields before the last asked one have no quotes.
+// `slot[c]` is the index in Row::v of column c, -1 for a column not read. False for anything
+// else, which the general path of read_rows reads and words the errors of.
+bool fast_row(std::string_view t, char delim, const std::vector<int>& slot, Row& r) {
+    const char* p = t.data();
+    const char* const end = p + t.size();
+    const std::size_t last = slot.size() - 1;
+    for (std::size_t c = 0;; ++c) {
+        if (slot[c] < 0) {
+            while (p != end && *p != delim) {
+                if (*p == '"') return false;
+                ++p;
+            }
+        } else {
+            double& v = r.v[static_cast<std::size_t>(slot[c])];
+            while (p != end && (*p == ' ' || *p == '\t') && *p != delim) ++p;
+            const char* q = parse_number_prefix(p, end, v);
+            if (!q || !std::isfinite(v)) return false;
+            while (q != end && csv_blank(*q) && *q != delim) ++q;
+            p = q;
+        }
+        if (c == last) return p == end || *p == delim;
+        if (p == end || *p != delim) return false;
+        ++p;
+    }
+}
+
+// Reads the numeric rows of `cols` (indices into the header) from the lines after the header.
+// Collects errors.
+std::vector<Row> read_rows(LineReader& in, const Header& h, const std::vector<int>& cols,
+                           const std::vector<std::string>& names, const std::string& file,
+                           std::vector<InputError>& errors) {
+    std::vector<int> slot(static_cast<std::size_t>(*std::max_element(cols.begin(), cols.end())) + 1, -1);
+    for (std::size_t k = 0; k < cols.size(); ++k) slot[static_cast<std::size_t>(cols[k])] = static_cast<int>(k);
     std::vector<Row> rows;
-    rows.reserve(lines.size() - std::min(lines.size(), static_cast<std::size_t>(h.header_line)));
     std::vector<CsvField> f; // reused: no allocation per row
-    for (std::size_t i = static_cast<std::size_t>(h.header_line); i < lines.size(); ++i) {
-        const std::string_view t = trim_view(lines[i]);
+    std::string_view l;
+    while (in.next(l)) {
+        const std::string_view t = trim_view(l);
         if (t.empty() || t[0] == '#') continue;
-        const int line = static_cast<int>(i) + 1;
-        split_fields(t, h.delim, f);
+        const int line = location_line(in.line_number());
         Row r{line, {}};
+        if (rows.size() == rows.capacity()) reserve_huge(rows, std::max<std::size_t>(4096, 2 * rows.size()));
+        if (fast_row(t, h.delim, slot, r)) {
+            rows.push_back(r);
+            continue;
+        }
+        split_fields(t, h.delim, f);
         bool ok = true;
         for (std::size_t k = 0; k < cols.size(); ++k) {
             const auto c = static_cast<std::size_t>(cols[k]);
@@ -227,7 +271,7 @@ std::vector<Row> read_rows(const std::vector<std::string_view>& lines, const Hea
             const std::string_view text = trim_view(f[c].text);
             if (!parse_double(text, v)) {
                 if (errors.size() < kMaxErrors)
-                    errors.emplace_back(SourceLocation{file, line, column_of(lines[i], h.delim, c), names[k]},
+                    errors.emplace_back(SourceLocation{file, line, column_of(l, h.delim, c), names[k]},
                                         "column '" + names[k] + "': cannot parse \"" +
                                             std::string(text) + "\" as a finite number");
                 ok = false;
@@ -237,6 +281,9 @@ std::vector<Row> read_rows(const std::vector<std::string_view>& lines, const Hea
         }
         if (ok) rows.push_back(r);
     }
+    if (in.bad())
+        throw InputError({file, location_line(in.line_number() + 1), 0, ""},
+                         "read error; the log could not be read to its end");
     return rows;
 }
 
@@ -301,48 +348,90 @@ std::string fmt(double v) {
     return o.str();
 }
 
-// Stations of a cumulative-displacement profile: depth (m, ascending), da/db the displacement
-// along A and B (m) at each depth, any common reference (only differences enter). Interval k
-// (depth k-1 -> k) has the direction vector v_k = (da_k - da_{k-1}, db_k - db_{k-1}) / L_k; a
-// station takes the mean of its two adjacent intervals (the end stations their only one).
-// Fills the survey, interval_inc/azi and logged_north/east of `log`; errors are collected.
-void stations_from_displacement(const std::vector<double>& depth, const std::vector<double>& da,
-                                const std::vector<double>& db, const std::vector<int>& line,
-                                double a_az, const std::string& name, InclinometerLog& log,
-                                std::vector<InputError>& errors) {
-    const std::size_t n = depth.size();
-    std::vector<double> va(n, 0.0), vb(n, 0.0);
+// Station flags while a log is desurveyed (the strings of InclinometerLog::flags at the end).
+enum class Flag : std::uint8_t { None, ChecksumA, ChecksumB, ChecksumAB, Gap };
+const char* flag_name(Flag f) {
+    switch (f) {
+    case Flag::None: return "";
+    case Flag::ChecksumA: return "checksum-A";
+    case Flag::ChecksumB: return "checksum-B";
+    case Flag::ChecksumAB: return "checksum-A+B";
+    case Flag::Gap: return "gap";
+    }
+    return "";
+}
+
+// A cumulative-displacement profile: depth (m, ascending), da/db the displacement along A and B
+// (m) at each depth, any common reference (only differences enter), and each depth's source
+// line and flag.
+struct Profile {
+    std::vector<double> depth, da, db;
+    std::vector<int> line;
+    std::vector<Flag> flag;
+    void reserve(std::size_t n) {
+        reserve_huge(depth, n);
+        reserve_huge(da, n);
+        reserve_huge(db, n);
+        reserve_huge(line, n);
+        reserve_huge(flag, n);
+    }
+    void push(double d, double a, double b, int l, Flag f) {
+        depth.push_back(d);
+        da.push_back(a);
+        db.push_back(b);
+        line.push_back(l);
+        flag.push_back(f);
+    }
+};
+
+// Stations of a profile. Interval k (depth k-1 -> k) has the direction vector
+// v_k = (da_k - da_{k-1}, db_k - db_{k-1}) / L_k; a station takes the mean of its two adjacent
+// intervals (the end stations their only one). Fills the survey (taking the profile's depths and
+// lines), interval_inc/azi, logged_north/east and flags of `log`; errors are collected.
+void stations_from_profile(Profile&& p, double a_az, const std::string& name, InclinometerLog& log,
+                           std::vector<InputError>& errors) {
+    const std::size_t n = p.depth.size();
+    const auto interval = [&p](std::size_t k, double& va, double& vb) {
+        const double L = p.depth[k] - p.depth[k - 1];
+        va = (p.da[k] - p.da[k - 1]) / L;
+        vb = (p.db[k] - p.db[k - 1]) / L;
+        return L;
+    };
     for (std::size_t k = 1; k < n && errors.size() < kMaxErrors; ++k) {
-        const double L = depth[k] - depth[k - 1];
-        va[k] = (da[k] - da[k - 1]) / L;
-        vb[k] = (db[k] - db[k - 1]) / L;
-        if (std::hypot(va[k], vb[k]) > 1.0)
-            errors.emplace_back(SourceLocation{name, line[k], 0, ""},
-                                "displacement change " + fmt(std::hypot(va[k], vb[k]) * L) +
+        double va, vb;
+        const double L = interval(k, va, vb);
+        if (std::hypot(va, vb) > 1.0)
+            errors.emplace_back(SourceLocation{name, p.line[k], 0, ""},
+                                "displacement change " + fmt(std::hypot(va, vb) * L) +
                                     " m exceeds the interval length " + fmt(L) + " m");
     }
     if (!errors.empty()) return;
     Survey& s = log.survey;
     const AxisAzimuth axis(a_az);
-    log.interval_inc.assign(n, 0.0);
-    log.interval_azi.assign(n, 0.0);
-
-    for (std::size_t k = 1; k < n; ++k)
-        direction(va[k], vb[k], axis, log.interval_inc[k], log.interval_azi[k]);
-    for (std::size_t k = 0; k < n; ++k) {
-        double sa, sb;
-        if (k == 0) sa = va[1], sb = vb[1];
-        else if (k == n - 1) sa = va[k], sb = vb[k];
-        else sa = 0.5 * (va[k] + va[k + 1]), sb = 0.5 * (vb[k] + vb[k + 1]);
-        double inc, azi;
-        direction(sa, sb, axis, inc, azi);
-        s.md.push_back(depth[k]);
-        s.inc.push_back(inc);
-        s.azi.push_back(azi);
-        s.line.push_back(line[k]);
-        log.logged_north.push_back(da[k] * axis.c - db[k] * axis.s);
-        log.logged_east.push_back(da[k] * axis.s + db[k] * axis.c);
+    for (auto* v : {&s.inc, &s.azi, &log.interval_inc, &log.interval_azi, &log.logged_north, &log.logged_east}) {
+        v->clear();
+        reserve_huge(*v, n);
+        v->resize(n);
     }
+    double va = 0, vb = 0; // interval k
+    double na = 0, nb = 0; // interval k + 1
+    for (std::size_t k = 0; k < n; ++k) {
+        if (k + 1 < n) interval(k + 1, na, nb);
+        double sa, sb;
+        if (k == 0) sa = na, sb = nb;
+        else if (k == n - 1) sa = va, sb = vb;
+        else sa = 0.5 * (va + na), sb = 0.5 * (vb + nb);
+        direction(sa, sb, axis, s.inc[k], s.azi[k]);
+        if (k > 0) direction(va, vb, axis, log.interval_inc[k], log.interval_azi[k]);
+        log.logged_north[k] = p.da[k] * axis.c - p.db[k] * axis.s;
+        log.logged_east[k] = p.da[k] * axis.s + p.db[k] * axis.c;
+        va = na, vb = nb;
+    }
+    s.md = std::move(p.depth);
+    s.line = std::move(p.line);
+    log.flags.assign(n, std::string());
+    for (std::size_t k = 0; k < n; ++k)
+        if (p.flag[k] != Flag::None) log.flags[k] = flag_name(p.flag[k]);
 }
 
 } // namespace
@@ -364,35 +453,20 @@ std::optional<LogFormat> parse_log_format(const std::string& s) {
     return std::nullopt;
 }
 
-InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
-                                      const LogReadOptions& o) {
-    // The bytes left in a seekable stream (a file), 0 when it cannot tell (a pipe).
-    std::size_t size_hint = 0;
-    if (in.good()) {
-        const auto here = in.tellg();
-        if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
-            const auto end = in.tellg();
-            if (end != std::istream::pos_type(-1) && end >= here)
-                size_hint = static_cast<std::size_t>(end - here);
-        }
-        in.clear();
-        in.seekg(here);
-        if (!in) // the stream cannot seek back: start from a clean state (nothing was read)
-            in.clear();
-    }
-    LineReader reader(in, name);
-    const Text text = read_lines(reader, size_hint);
-    const std::vector<std::string_view>& lines = text.lines;
-    const Header h = scan_header(lines);
+namespace {
+
+InclinometerLog read_log(LineReader& reader, const std::string& name, const LogReadOptions& o) {
+    const std::vector<std::string> head = read_head(reader);
+    const Header h = scan_header(head);
     if (h.header_line == 0) throw InputError({name, 0, 0, ""}, "no header row; expected a survey, displacement or a0a180 log");
 
     InclinometerLog log;
     std::optional<LogFormat> fmt_detected = detect(h);
     // A table eou wrote: its station tables are surveys; anything else (the batch summary) is
     // not a log and is refused by name.
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-        if (trim(lines[i]).empty()) continue;
-        if (const auto cmd = eou_table_command(lines[i])) {
+    for (std::size_t i = 0; i < head.size(); ++i) {
+        if (trim(head[i]).empty()) continue;
+        if (const auto cmd = eou_table_command(head[i])) {
             if (!eou_station_table(*cmd))
                 throw InputError({name, static_cast<int>(i) + 1, 1, ""},
                                  "this is the table of 'eou " + *cmd + "'" +
@@ -415,7 +489,7 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
     if (const std::string* v = meta(h, {"date", "survey_date"})) log.date = *v;
 
     if (log.format == LogFormat::Survey) {
-        ViewBuf buf(text.all);
+        HeadThenRest buf(head, reader);
         std::istream is(&buf);
         SurveyReadResult r = read_survey_csv(is, name);
         log.survey = std::move(r.survey);
@@ -447,22 +521,16 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                 "displacement log needs A and B columns with the unit in the name "
                                 "(A_mm, B_mm or A_cm, B_cm)");
         throw_if(errors);
-        std::vector<Row> rows = read_rows(lines, h, {dcol, ca, cb}, {"depth", h.columns[ca], h.columns[cb]}, name, errors);
+        std::vector<Row> rows = read_rows(reader, h, {dcol, ca, cb}, {"depth", h.columns[ca], h.columns[cb]}, name, errors);
         sort_and_check_depths(rows, name, errors);
         if (errors.empty() && rows.size() < 2)
             errors.emplace_back(SourceLocation{name, h.header_line, 0, ""},
                                 "a displacement log needs at least 2 depths; found " + std::to_string(rows.size()));
-        std::vector<double> depth, da, db;
-        std::vector<int> line;
-        for (const Row& r : rows) {
-            depth.push_back(r.v[0] * dfac);
-            da.push_back(r.v[1] * fa);
-            db.push_back(r.v[2] * fb);
-            line.push_back(r.line);
-        }
-        stations_from_displacement(depth, da, db, line, o.a_axis_azimuth, name, log, errors);
+        Profile p;
+        p.reserve(rows.size());
+        for (const Row& r : rows) p.push(r.v[0] * dfac, r.v[1] * fa, r.v[2] * fb, r.line, Flag::None);
+        stations_from_profile(std::move(p), o.a_axis_azimuth, name, log, errors);
         throw_if(errors);
-        log.flags.assign(log.survey.size(), "");
         return log;
     }
 
@@ -474,25 +542,29 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                             "a0a180 log needs columns depth,A0,A180,B0,B180");
     if (!(o.probe_constant > 0)) throw Error("--probe-constant must be > 0");
     throw_if(errors);
-    std::vector<Row> rows = read_rows(lines, h, {dcol, c_a0, c_a180, c_b0, c_b180},
+    std::vector<Row> rows = read_rows(reader, h, {dcol, c_a0, c_a180, c_b0, c_b180},
                                       {"depth", "A0", "A180", "B0", "B180"}, name, errors);
     sort_and_check_depths(rows, name, errors);
     if (errors.empty() && rows.empty())
         errors.emplace_back(SourceLocation{name, h.header_line, 0, ""}, "no readings");
     const std::size_t n = rows.size();
-    std::vector<double> sa(n), sb(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        const auto& v = rows[k].v;
+    // The sine of the tilt along A and B of a reading.
+    const auto tilt = [&o](const Row& r, double& sa, double& sb) {
+        const auto& v = r.v;
         if (o.probe_units == ProbeUnits::SinG) {
-            sa[k] = (v[1] - v[2]) / (2.0 * o.probe_constant);
-            sb[k] = (v[3] - v[4]) / (2.0 * o.probe_constant);
+            sa = (v[1] - v[2]) / (2.0 * o.probe_constant);
+            sb = (v[3] - v[4]) / (2.0 * o.probe_constant);
         } else {
-            sa[k] = std::sin(0.5 * (v[1] - v[2]) * units::kDeg);
-            sb[k] = std::sin(0.5 * (v[3] - v[4]) * units::kDeg);
+            sa = std::sin(0.5 * (v[1] - v[2]) * units::kDeg);
+            sb = std::sin(0.5 * (v[3] - v[4]) * units::kDeg);
         }
-        if (std::hypot(sa[k], sb[k]) > 1.0 && errors.size() < kMaxErrors)
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+        double sa, sb;
+        tilt(rows[k], sa, sb);
+        if (std::hypot(sa, sb) > 1.0 && errors.size() < kMaxErrors)
             errors.emplace_back(SourceLocation{name, rows[k].line, 0, ""},
-                                "reading gives sin(tilt) = " + fmt(std::hypot(sa[k], sb[k])) +
+                                "reading gives sin(tilt) = " + fmt(std::hypot(sa, sb)) +
                                     " > 1; check --probe-constant (" + fmt(o.probe_constant) + ")");
     }
     throw_if(errors);
@@ -534,13 +606,13 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
         const double dev = std::abs(c - a.stats.mean);
         return a.stats.sigma > 0 && dev > o.checksum_limit * a.stats.sigma && dev > a.noise;
     };
-    log.flags.assign(n, "");
+    std::vector<Flag> reading_flag(n, Flag::None);
     for (std::size_t k = 0; k < n; ++k) {
         const auto& v = rows[k].v;
         const bool fa = beyond(ca, v[1] + v[2]);
         const bool fb = beyond(cb, v[3] + v[4]);
         if (fa || fb) {
-            log.flags[k] = fa && fb ? "checksum-A+B" : fa ? "checksum-A" : "checksum-B";
+            reading_flag[k] = fa && fb ? Flag::ChecksumAB : fa ? Flag::ChecksumA : Flag::ChecksumB;
             ++log.flagged;
             log.warnings.push_back(format_location({name, rows[k].line, 0, ""}) + ": checksum " +
                                    (fa ? "A0+A180 = " + fmt(v[1] + v[2]) : "B0+B180 = " + fmt(v[3] + v[4])) +
@@ -564,68 +636,56 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
     if (!(L > 0) || !std::isfinite(L)) throw Error("--wheel-base must be > 0");
     const double tol = 1e-6 * L;
     const bool top = o.reading_depth == ReadingDepth::TopWheel;
-    std::vector<double> depth, da, db;
-    std::vector<int> line;
-    std::vector<std::string> flags;
+    Profile p;
+    p.reserve(n + 1);
+    double sa = 0, sb = 0; // the tilt of reading k - 1, then k
     for (std::size_t k = 0; k < n; ++k) {
         const double start = rows[k].v[0] * dfac - (top ? 0.0 : L);
         if (k == 0) {
-            depth.push_back(start);
-            da.push_back(0.0);
-            db.push_back(0.0);
-            line.push_back(rows[k].line);
-            flags.emplace_back();
-        } else if (start < depth.back() - tol) {
+            p.push(start, 0.0, 0.0, rows[k].line, Flag::None);
+        } else if (start < p.depth.back() - tol) {
             if (errors.size() < kMaxErrors)
                 errors.emplace_back(SourceLocation{name, rows[k].line, 0, "depth"},
                                     "reading " + fmt(rows[k].v[0]) + " is " +
                                         fmt((rows[k].v[0] - rows[k - 1].v[0]) * dfac) +
                                         " m below the previous one, less than the wheel base " +
                                         fmt(L) + " m: the probe intervals would overlap");
+            tilt(rows[k], sa, sb);
             continue;
-        } else if (start > depth.back() + tol) {
+        } else if (start > p.depth.back() + tol) {
             // A missing reading: the gap is bridged along the tilt of the reading above it.
-            const double gap = start - depth.back();
-            depth.push_back(start);
-            da.push_back(da.back() + gap * sa[k - 1]);
-            db.push_back(db.back() + gap * sb[k - 1]);
-            line.push_back(rows[k].line);
-            flags.emplace_back("gap");
+            const double gap = start - p.depth.back();
+            p.push(start, p.da.back() + gap * sa, p.db.back() + gap * sb, rows[k].line, Flag::Gap);
             log.warnings.push_back(format_location({name, rows[k].line, 0, ""}) + ": " + fmt(gap) +
                                    " m between this reading's interval and the one above "
                                    "(wheel base " + fmt(L) + " m); bridged along the tilt above");
         }
-        depth.push_back(depth.back() + L);
-        da.push_back(da.back() + L * sa[k]);
-        db.push_back(db.back() + L * sb[k]);
-        line.push_back(rows[k].line);
-        flags.push_back(log.flags[k]);
+        tilt(rows[k], sa, sb);
+        p.push(p.depth.back() + L, p.da.back() + L * sa, p.db.back() + L * sb, rows[k].line,
+               reading_flag[k]);
     }
     throw_if(errors);
-    stations_from_displacement(depth, da, db, line, o.a_axis_azimuth, name, log, errors);
+    stations_from_profile(std::move(p), o.a_axis_azimuth, name, log, errors);
     throw_if(errors);
-    log.flags = std::move(flags);
     return log;
 }
 
+} // namespace
+
+InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
+                                      const LogReadOptions& options) {
+    LineReader reader(in, name);
+    return read_log(reader, name, options);
+}
+
 InclinometerLog read_inclinometer_log_file(const std::string& path, const LogReadOptions& options) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw InputError({path, 0, 0, ""}, "cannot open the file for reading");
-    return read_inclinometer_log(f, path, options);
+    const std::unique_ptr<LineReader> reader = LineReader::open(path, "cannot open the file for reading");
+    return read_log(*reader, path, options);
 }
 
 LogHead read_log_head(const std::string& path) {
-    std::ifstream f(path);
-    if (!f) throw InputError({path, 0, 0, ""}, "cannot open the file for reading");
-    std::vector<std::string> kept;
-    LineReader reader(f, path);
-    std::string_view l;
-    while (reader.next(l)) {
-        kept.emplace_back(l);
-        const std::string_view t = trim_view(l);
-        if (!t.empty() && t[0] != '#') break;
-    }
-    const Header h = scan_header(std::vector<std::string_view>(kept.begin(), kept.end()));
+    const std::unique_ptr<LineReader> reader = LineReader::open(path, "cannot open the file for reading");
+    const Header h = scan_header(read_head(*reader));
     LogHead head;
     if (const std::string* v = meta(h, {"hole", "hole_id", "holeid", "column", "pile"})) head.hole = *v;
     if (head.hole.empty()) head.hole = stem(path);
