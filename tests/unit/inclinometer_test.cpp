@@ -373,6 +373,33 @@ TEST(InclinometerReader, PlainAndGeneralRowsReadTheSame) {
     }
 }
 
+// An interval's displacement may not exceed its length, nor a reading's tilt 90 degrees: the
+// limit is |v| = 1, whichever side of it the numbers fall on by a hair.
+TEST(InclinometerReader, TiltLimitIsOneExactly) {
+    for (const auto& [mm, ok] : {std::pair{499.9, true}, {499.9999, true}, {499.99999, true}, {500.00001, false}}) {
+        char text[128];
+        std::snprintf(text, sizeof text, "depth_m,A_mm,B_mm\n0,0,0\n0.5,%.9f,%.9f\n", 0.6 * mm, 0.8 * mm);
+        std::istringstream in(text);
+        if (ok) {
+            EXPECT_NO_THROW(read_inclinometer_log(in, "d.csv")) << text;
+        } else {
+            EXPECT_THROW(read_inclinometer_log(in, "d.csv"), eou::InputError) << text;
+        }
+    }
+    // a0a180, G = 25000: sin = (A0 - A180) / 2G along A and B.
+    for (const auto& [units, ok] : {std::pair{24999.9, true}, {25000.1, false}}) {
+        char text[160];
+        std::snprintf(text, sizeof text, "depth,A0,A180,B0,B180\n0.5,%.4f,%.4f,%.4f,%.4f\n1,0,0,0,0\n",
+                      0.6 * units, -0.6 * units, 0.8 * units, -0.8 * units);
+        std::istringstream in(text);
+        if (ok) {
+            EXPECT_NO_THROW(read_inclinometer_log(in, "a.csv")) << text;
+        } else {
+            EXPECT_THROW(read_inclinometer_log(in, "a.csv"), eou::InputError) << text;
+        }
+    }
+}
+
 TEST(InclinometerReader, ErrorsCarryFileAndLine) {
     std::istringstream bad("depth_m,A_mm,B_mm\n0,0,0\n0.5,1..2,0\n1.0,0,x\n");
     try {

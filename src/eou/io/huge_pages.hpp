@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iterator>
 #include <vector>
 
 namespace eou::io {
@@ -17,19 +18,16 @@ void advise_huge_pages(const void *p, std::size_t bytes) noexcept;
 // several threads can take the page faults of one long array); nothing where it cannot.
 void populate_pages(void *p, std::size_t bytes) noexcept;
 
-// v.reserve(n), with the new storage advised as above before anything is written to it.
+// v.reserve(n), with the new storage advised as above before anything is written to it (the
+// elements are then moved in, so they too land in huge pages).
 template <class T> void reserve_huge(std::vector<T> &v, std::size_t n) {
     if (n <= v.capacity())
         return;
-    if (v.empty()) { // the new block is untouched: advise it before the first write
-        std::vector<T> fresh;
-        fresh.reserve(n);
-        advise_huge_pages(fresh.data(), n * sizeof(T));
-        v.swap(fresh);
-        return;
-    }
-    v.reserve(n); // the copy touches the front; the rest is still fresh
-    advise_huge_pages(v.data() + v.size(), (n - v.size()) * sizeof(T));
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    advise_huge_pages(fresh.data(), n * sizeof(T));
+    fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+    v.swap(fresh);
 }
 
 } // namespace eou::io

@@ -336,6 +336,12 @@ void direction(double sa, double sb, const AxisAzimuth& a, double& inc, double& 
     azi = s == 0 ? 0.0 : wrap_two_pi(std::atan2(e, n));
 }
 
+// hypot(x, y) > 1, decided without hypot for the usual short vector: x² + y² is within a few
+// ulps of the true square, so below 0.999999 the length is certainly below 1.
+bool longer_than_one(double x, double y) {
+    return x * x + y * y >= 0.999999 && std::hypot(x, y) > 1.0;
+}
+
 void throw_if(std::vector<InputError>& errors) {
     if (errors.size() == 1) throw errors.front();
     if (!errors.empty()) throw InputErrors(std::move(errors));
@@ -400,7 +406,7 @@ void stations_from_profile(Profile&& p, double a_az, const std::string& name, In
     for (std::size_t k = 1; k < n && errors.size() < kMaxErrors; ++k) {
         double va, vb;
         const double L = interval(k, va, vb);
-        if (std::hypot(va, vb) > 1.0)
+        if (longer_than_one(va, vb))
             errors.emplace_back(SourceLocation{name, p.line[k], 0, ""},
                                 "displacement change " + fmt(std::hypot(va, vb) * L) +
                                     " m exceeds the interval length " + fmt(L) + " m");
@@ -411,7 +417,6 @@ void stations_from_profile(Profile&& p, double a_az, const std::string& name, In
     for (auto* v : {&s.inc, &s.azi, &log.interval_inc, &log.interval_azi, &log.logged_north, &log.logged_east}) {
         v->clear();
         reserve_huge(*v, n);
-        v->resize(n);
     }
     double va = 0, vb = 0; // interval k
     double na = 0, nb = 0; // interval k + 1
@@ -421,15 +426,22 @@ void stations_from_profile(Profile&& p, double a_az, const std::string& name, In
         if (k == 0) sa = na, sb = nb;
         else if (k == n - 1) sa = va, sb = vb;
         else sa = 0.5 * (va + na), sb = 0.5 * (vb + nb);
-        direction(sa, sb, axis, s.inc[k], s.azi[k]);
-        if (k > 0) direction(va, vb, axis, log.interval_inc[k], log.interval_azi[k]);
-        log.logged_north[k] = p.da[k] * axis.c - p.db[k] * axis.s;
-        log.logged_east[k] = p.da[k] * axis.s + p.db[k] * axis.c;
+        double inc, azi, iinc = 0, iazi = 0; // the interval's: 0 for the top station
+        direction(sa, sb, axis, inc, azi);
+        if (k > 0) direction(va, vb, axis, iinc, iazi);
+        s.inc.push_back(inc);
+        s.azi.push_back(azi);
+        log.interval_inc.push_back(iinc);
+        log.interval_azi.push_back(iazi);
+        log.logged_north.push_back(p.da[k] * axis.c - p.db[k] * axis.s);
+        log.logged_east.push_back(p.da[k] * axis.s + p.db[k] * axis.c);
         va = na, vb = nb;
     }
     s.md = std::move(p.depth);
     s.line = std::move(p.line);
-    log.flags.assign(n, std::string());
+    log.flags.clear();
+    reserve_huge(log.flags, n);
+    log.flags.resize(n);
     for (std::size_t k = 0; k < n; ++k)
         if (p.flag[k] != Flag::None) log.flags[k] = flag_name(p.flag[k]);
 }
@@ -559,47 +571,56 @@ InclinometerLog read_log(LineReader& reader, const std::string& name, const LogR
             sb = std::sin(0.5 * (v[3] - v[4]) * units::kDeg);
         }
     };
-    for (std::size_t k = 0; k < n; ++k) {
-        double sa, sb;
-        tilt(rows[k], sa, sb);
-        if (std::hypot(sa, sb) > 1.0 && errors.size() < kMaxErrors)
-            errors.emplace_back(SourceLocation{name, rows[k].line, 0, ""},
-                                "reading gives sin(tilt) = " + fmt(std::hypot(sa, sb)) +
-                                    " > 1; check --probe-constant (" + fmt(o.probe_constant) + ")");
-    }
-    throw_if(errors);
     // Checksum statistics per axis. The checksum c = A0 + A180 of two decimal readings carries
     // their rounding to binary, up to about eps·(|A0| + |A180|); a spread within that bound is
     // the arithmetic's, not the probe's. A log whose checksums are equal as written has σ = 0
     // (nothing flagged), and no reading is flagged by less than that bound. The mean is a
     // compensated (Neumaier) sum, so its own rounding stays within the bound at any length.
     struct Axis {
+        double sum = 0, carry = 0, scale = 0, ss = 0;
         ChecksumStats stats;
         double noise = 0; // rounding bound of a checksum and the mean, probe units
-    };
-    auto stats = [&](int i0, int i1) {
-        Axis a;
-        a.stats.count = n;
-        double sum = 0, carry = 0, scale = 0;
-        for (const auto& r : rows) {
-            const double c = r.v[i0] + r.v[i1];
-            const double t = sum + c;
+        void add(double r0, double r180) {
+            const double c = r0 + r180, t = sum + c;
             carry += std::abs(sum) >= std::abs(c) ? (sum - t) + c : (c - t) + sum;
             sum = t;
-            scale = std::max(scale, std::abs(r.v[i0]) + std::abs(r.v[i1]));
+            scale = std::max(scale, std::abs(r0) + std::abs(r180));
         }
-        a.stats.mean = (sum + carry) / static_cast<double>(n);
-        double ss = 0;
-        for (const auto& r : rows) {
-            const double d = r.v[i0] + r.v[i1] - a.stats.mean;
+        void mean(std::size_t n) {
+            stats.count = n;
+            stats.mean = (sum + carry) / static_cast<double>(n);
+            noise = 4 * std::numeric_limits<double>::epsilon() * (scale + std::abs(stats.mean));
+        }
+        void spread(double r0, double r180) {
+            const double d = r0 + r180 - stats.mean;
             ss += d * d;
         }
-        a.noise = 4 * std::numeric_limits<double>::epsilon() * (scale + std::abs(a.stats.mean));
-        const double sigma = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
-        a.stats.sigma = sigma > a.noise ? sigma : 0.0;
-        return a;
+        void sigma() {
+            const double sd = stats.count > 1 ? std::sqrt(ss / static_cast<double>(stats.count - 1)) : 0.0;
+            stats.sigma = sd > noise ? sd : 0.0;
+        }
     };
-    const Axis ca = stats(1, 2), cb = stats(3, 4);
+    Axis ca, cb;
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto& v = rows[k].v;
+        double sa, sb;
+        tilt(rows[k], sa, sb);
+        if (longer_than_one(sa, sb) && errors.size() < kMaxErrors)
+            errors.emplace_back(SourceLocation{name, rows[k].line, 0, ""},
+                                "reading gives sin(tilt) = " + fmt(std::hypot(sa, sb)) +
+                                    " > 1; check --probe-constant (" + fmt(o.probe_constant) + ")");
+        ca.add(v[1], v[2]);
+        cb.add(v[3], v[4]);
+    }
+    throw_if(errors);
+    ca.mean(n);
+    cb.mean(n);
+    for (const Row& r : rows) {
+        ca.spread(r.v[1], r.v[2]);
+        cb.spread(r.v[3], r.v[4]);
+    }
+    ca.sigma();
+    cb.sigma();
     log.checksum_a = ca.stats;
     log.checksum_b = cb.stats;
     const auto beyond = [&](const Axis& a, double c) {
