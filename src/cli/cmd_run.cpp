@@ -607,11 +607,12 @@ int execute(const RunOptions& o, Context& ctx) {
                      const std::vector<double>& terms) {
         if (o.per_term) {
             const std::size_t nt = term_code.size() - 1;
+            const io::TableWriter::Formatted md = rw.format(r.md / lu); // the same in every row
             for (std::size_t t = 0; t <= nt; ++t) {
                 if (t == nt && tools.tie_on.has_cov) {
                     const Cov6& c = tools.tie_on.cov;
                     rw.begin_row();
-                    rw.number(r.md / lu);
+                    rw.number(md);
                     if (spec.given) rw.text("");
                     rw.text("TIE-ON");
                     const double v[6] = {c.nn / cu2, c.ee / cu2, c.vv / cu2,
@@ -620,7 +621,7 @@ int execute(const RunOptions& o, Context& ctx) {
                     rw.end_row();
                 }
                 rw.begin_row();
-                rw.number(r.md / lu);
+                rw.number(md);
                 if (spec.given) rw.text(term_leg[t]);
                 rw.text(term_code[t]);
                 double v[6];

@@ -280,10 +280,11 @@ namespace {
 
 using namespace eou::io;
 
-// A table of `rows` rows of 20 number cells and a text cell, written one of three ways: cell by
-// cell (number), a row's numbers at once (numbers), or in parts of a few rows each formatted
-// apart and appended in order (part/append), as `eou run` does on two threads.
-enum class Way { Cells, Numbers, Parts };
+// A table of `rows` rows of 20 number cells and a text cell, written one of four ways: cell by
+// cell (number), a row's numbers at once (numbers), in parts of a few rows each formatted
+// apart and appended in order (part/append), as `eou run` does on two threads, or with the
+// first cell formatted once and written from that (format, then number(Formatted)).
+enum class Way { Cells, Numbers, Parts, Formatted };
 
 std::string table_written(Format format, Way way, std::size_t rows, bool allow_non_finite,
                           const std::vector<std::string>& select = {}) {
@@ -305,10 +306,15 @@ std::string table_written(Format format, Way way, std::size_t rows, bool allow_n
         if (allow_non_finite && r % 7 == 3) v[r % 20] = r % 2 ? std::nan("") : -HUGE_VAL;
         TableWriter& dst = way == Way::Parts ? part : w;
         dst.begin_row();
-        if (way == Way::Cells)
+        if (way == Way::Cells) {
             for (double x : v) dst.number(x);
-        else
+        } else if (way == Way::Formatted) {
+            const TableWriter::Formatted first = w.format(v[0]);
+            dst.number(first);
+            dst.numbers(v + 1, 19);
+        } else {
             dst.numbers(v, 20);
+        }
         dst.text(r % 5 ? "plain" : "a,\"quoted\"|cell");
         dst.end_row();
         if (way == Way::Parts && (r % 3 == 2 || r + 1 == rows)) w.append(part);
@@ -319,7 +325,7 @@ std::string table_written(Format format, Way way, std::size_t rows, bool allow_n
 
 } // namespace
 
-// numbers() and part()/append() give the bytes of number() cell by cell, in every format, with
+// numbers(), part()/append() and number(format(v)) give the bytes of number() cell by cell, in every format, with
 // a column selection, and with non-finite cells (written) across the 64 KiB flushes.
 TEST(TableWriterFast, NumbersAndPartsWriteTheSameBytesAsCells) {
     for (Format f : {Format::Csv, Format::Markdown, Format::Json})
@@ -330,6 +336,7 @@ TEST(TableWriterFast, NumbersAndPartsWriteTheSameBytesAsCells) {
                 ASSERT_GT(cells.size(), 100000u); // past a flush
                 EXPECT_EQ(table_written(f, Way::Numbers, 3000, non_finite, sel), cells);
                 EXPECT_EQ(table_written(f, Way::Parts, 3000, non_finite, sel), cells);
+                EXPECT_EQ(table_written(f, Way::Formatted, 3000, non_finite, sel), cells);
             }
     EXPECT_EQ(table_written(Format::Json, Way::Parts, 0, false), table_written(Format::Json, Way::Cells, 0, false));
 }

@@ -461,6 +461,21 @@ void TableWriter::number(double v) {
     raw_cell(scratch_, false);
 }
 
+TableWriter::Formatted TableWriter::format(double v) const {
+    Formatted f;
+    f.value = v;
+    if (format_ == Format::Csv && pick_.empty() && std::isfinite(v))
+        f.size = static_cast<std::uint8_t>(format_number(f.text, v, options_.significant_digits) - f.text);
+    return f;
+}
+
+void TableWriter::number(const Formatted& f) {
+    if (f.size == 0 || format_ != Format::Csv || !pick_.empty()) return number(f.value);
+    if (field_ > 0) buf_ += ',';
+    buf_.append(f.text, f.size);
+    ++field_;
+}
+
 void TableWriter::numbers(const double* v, std::size_t n) {
     if (format_ != Format::Csv || !pick_.empty()) {
         for (std::size_t i = 0; i < n; ++i) number(v[i]);

@@ -72,6 +72,15 @@ public:
     // n number cells at once: the same bytes as n calls of number(), fewer appends (the hot
     // path of long tables).
     void numbers(const double* v, std::size_t n);
+    // A number formatted once for cells that repeat it (the md of each of a station's per-term
+    // rows): number(format(v)) writes the bytes of number(v), in this writer and its parts.
+    struct Formatted {
+        double value = 0;
+        std::uint8_t size = 0; // bytes of `text`; 0: number(value) at each use
+        char text[40];
+    };
+    Formatted format(double v) const;
+    void number(const Formatted& f);
     void integer(std::int64_t v);
     void text(const std::string& s);
     void empty(); // an empty cell (JSON null)
