@@ -686,7 +686,8 @@ int execute(const RunOptions& o, Context& ctx) {
         const LiveClearance::Cells no_cells;
         for (std::size_t i = first; i < last; ++i) {
             StationRow& r = b.rows[i];
-            r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid); // RunSettings::derive_rows off
+            // RunSettings::derive_rows off; the per-term table prints no K-sigma value
+            if (!o.per_term) r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid);
             check_strict(r);
             fill_terms(b, r, terms);
             write(out, r, r.validity, std::string(), no_cells, terms);
