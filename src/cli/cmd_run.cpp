@@ -700,7 +700,7 @@ int execute(const RunOptions& o, Context& ctx) {
         for (std::size_t i = first; i < last; ++i) {
             StationRow& r = b.rows[i];
             // (a split run whose second thread the system refused comes here on one)
-            if (!rs.derive_rows) r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid);
+            if (!rs.derive_rows && !o.per_term) r.k_sigma = derive(r.cov, rs.sigma, rs.ellipsoid);
             const std::uint8_t vf = r.validity;
             check_strict(r);
             fill_terms(b, r, cur_terms);

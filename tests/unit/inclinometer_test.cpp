@@ -333,8 +333,43 @@ TEST(InclinometerReader, SeekableAndUnseekableStreamsReadTheSame) {
     }
 }
 
+// A repeated depth is an error, and so is the interval of zero length it makes (a displacement
+// change over 0 m; its direction is NaN along one axis and infinite along the other).
+TEST(InclinometerReader, ZeroLengthIntervalIsAnErrorToo) {
+    std::istringstream in("depth_m,A_mm,B_mm\n0,0,0\n1,0,0\n1,0,5\n");
+    try {
+        read_inclinometer_log(in, "z.csv");
+        FAIL() << "expected InputErrors";
+    } catch (const eou::InputErrors& e) {
+        ASSERT_EQ(e.errors().size(), 2u);
+        EXPECT_NE(std::string(e.errors()[0].what()).find("repeats line 3"), std::string::npos);
+        EXPECT_NE(std::string(e.errors()[1].what()).find("exceeds the interval length 0 m"),
+                  std::string::npos)
+            << e.errors()[1].what();
+    }
+}
+
+// A read error is reported as one, not as a short or empty log (a directory opens but cannot be
+// read).
+TEST(InclinometerReader, ReadErrorIsReported) {
+    try {
+        read_inclinometer_log_file(eou::test::source_path("tests/data/batch"));
+        FAIL() << "expected InputError";
+    } catch (const eou::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("read error"), std::string::npos) << e.what();
+    }
+    try {
+        read_inclinometer_log_file(eou::test::source_path("tests/data/batch/no-such-log.csv"));
+        FAIL() << "expected InputError";
+    } catch (const eou::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("no-such-log.csv: cannot open the file for reading"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 // Rows are read in place when their numbers are plain and by the general field splitter
-// otherwise; both read the same values. Tab-delimited: blanks around a number are allowed, but
+// otherwise; both read the same values (the plain log against logs whose rows take either path). Tab-delimited: blanks around a number are allowed, but
 // a tab is the delimiter, so an empty field is an error at its column, not the next field's
 // value (a row one field short would otherwise read shifted). Extra fields after the last
 // column read are ignored.
@@ -352,16 +387,23 @@ TEST(InclinometerReader, PlainAndGeneralRowsReadTheSame) {
         EXPECT_EQ(e.where().line, 3);
         EXPECT_EQ(e.where().column, 1);
     }
-    std::istringstream c("depth\tA0\tA180\tB0\tB180\tnote\n"
-                         "0.5\t 12.5 \t-10.5\t3\t-1\t\"a, b\"\n"
-                         "1.0 \t20\t-18\t4\t-2\n");
-    const InclinometerLog lc = read_inclinometer_log(c, "c.csv");
-    ASSERT_EQ(la.survey.size(), lc.survey.size());
-    for (std::size_t k = 0; k < la.survey.size(); ++k) {
-        EXPECT_EQ(la.survey.md[k], lc.survey.md[k]);
-        EXPECT_EQ(la.survey.inc[k], lc.survey.inc[k]);
-        EXPECT_EQ(la.survey.azi[k], lc.survey.azi[k]);
-    }
+    const auto same = [&la](const std::string& text) {
+        std::istringstream in(text);
+        const InclinometerLog l = read_inclinometer_log(in, "c.csv");
+        ASSERT_EQ(la.survey.size(), l.survey.size()) << text;
+        for (std::size_t k = 0; k < la.survey.size(); ++k) {
+            EXPECT_EQ(la.survey.md[k], l.survey.md[k]) << text;
+            EXPECT_EQ(la.survey.inc[k], l.survey.inc[k]) << text;
+            EXPECT_EQ(la.survey.azi[k], l.survey.azi[k]) << text;
+        }
+    };
+    // blanks around numbers, a quoted field after the last column read (in place)
+    same("depth\tA0\tA180\tB0\tB180\tnote\n0.5\t 12.5 \t-10.5\t3\t-1\t\"a, b\"\n"
+         "1.0 \t20\t-18\t4\t-2\n");
+    // a quoted field before the columns read, and a leading vertical tab (the general path)
+    same("depth,note,A0,A180,B0,B180\n0.5,\"a, b\",12.5,-10.5,3,-1\n1.0,x,\v20,-18,4,-2\n");
+    // tab-delimited, the first column empty and not read: the leading tab is its delimiter
+    same("note\tdepth\tA0\tA180\tB0\tB180\n\t0.5\t12.5\t-10.5\t3\t-1\nx\t1.0\t20\t-18\t4\t-2\n");
     std::istringstream empty("depth\tA0\tA180\tB0\tB180\tnote\n0.5\t12\t\t3\t-1\t7\n");
     try {
         read_inclinometer_log(empty, "e.csv");
@@ -387,7 +429,7 @@ TEST(InclinometerReader, TiltLimitIsOneExactly) {
         }
     }
     // a0a180, G = 25000: sin = (A0 - A180) / 2G along A and B.
-    for (const auto& [units, ok] : {std::pair{24999.9, true}, {25000.1, false}}) {
+    for (const auto& [units, ok] : {std::pair{24999.9, true}, {24999.99, true}, {25000.01, false}}) {
         char text[160];
         std::snprintf(text, sizeof text, "depth,A0,A180,B0,B180\n0.5,%.4f,%.4f,%.4f,%.4f\n1,0,0,0,0\n",
                       0.6 * units, -0.6 * units, 0.8 * units, -0.8 * units);

@@ -283,7 +283,8 @@ using namespace eou::io;
 // A table of `rows` rows of 20 number cells and a text cell, written one of four ways: cell by
 // cell (number), a row's numbers at once (numbers), in parts of a few rows each formatted
 // apart and appended in order (part/append), as `eou run` does on two threads, or with the
-// first cell formatted once and written from that (format, then number(Formatted)).
+// first cell formatted once by the writer and written from that into the parts (format, then
+// number(Formatted)).
 enum class Way { Cells, Numbers, Parts, Formatted };
 
 std::string table_written(Format format, Way way, std::size_t rows, bool allow_non_finite,
@@ -304,7 +305,7 @@ std::string table_written(Format format, Way way, std::size_t rows, bool allow_n
         for (double& x : v) x = mant(g) * std::pow(10.0, std::floor(ex(g)));
         v[3] = 0.0;
         if (allow_non_finite && r % 7 == 3) v[r % 20] = r % 2 ? std::nan("") : -HUGE_VAL;
-        TableWriter& dst = way == Way::Parts ? part : w;
+        TableWriter& dst = way == Way::Parts || way == Way::Formatted ? part : w;
         dst.begin_row();
         if (way == Way::Cells) {
             for (double x : v) dst.number(x);
@@ -317,7 +318,8 @@ std::string table_written(Format format, Way way, std::size_t rows, bool allow_n
         }
         dst.text(r % 5 ? "plain" : "a,\"quoted\"|cell");
         dst.end_row();
-        if (way == Way::Parts && (r % 3 == 2 || r + 1 == rows)) w.append(part);
+        if ((way == Way::Parts || way == Way::Formatted) && (r % 3 == 2 || r + 1 == rows))
+            w.append(part);
     }
     w.finish({"done"});
     return out.str();

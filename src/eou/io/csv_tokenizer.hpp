@@ -58,7 +58,8 @@ public:
     bool has_line() const;
     // 1-based number of the line last returned (0 before the first).
     std::int64_t line_number() const { return line_no_; }
-    // True when the underlying stream or file reported a read error.
+    // True when the file opened by path reported a read error. A stream's errors (its buffer
+    // is read directly) and a read function's cannot be told from their end here.
     bool bad() const { return bad_; }
     // Raw bytes after the last line returned (the buffered ones first, then from the input), for
     // a reader that splits the rest into lines itself: up to n bytes at dst, 0 at the end. Lines

@@ -34,6 +34,13 @@ std::vector<std::string> split(const std::string& s, char d) {
     return out;
 }
 
+// A read error of the file (LineReader::bad) at the line after the last one read.
+void throw_if_bad(const LineReader& in) {
+    if (in.bad())
+        throw InputError({in.name(), location_line(in.line_number() + 1), 0, ""},
+                         "read error; the log could not be read to its end");
+}
+
 // The lines of a log up to and including its header row (the first line that is neither blank
 // nor a '#' comment), or all of them when there is none, read with the shared line reader's
 // rules (line cap, '\r' and BOM dropped). The data rows are then read from the same reader.
@@ -45,6 +52,7 @@ std::vector<std::string> read_head(LineReader& in) {
         const std::string_view t = trim_view(l);
         if (!t.empty() && t[0] != '#') break;
     }
+    throw_if_bad(in);
     return head;
 }
 
@@ -251,11 +259,13 @@ std::vector<Row> read_rows(LineReader& in, const Header& h, const std::vector<in
         const int line = location_line(in.line_number());
         Row r{line, {}};
         if (rows.size() == rows.capacity()) reserve_huge(rows, std::max<std::size_t>(4096, 2 * rows.size()));
-        if (fast_row(t, h.delim, slot, r)) {
+        // The line as written is split (not `t`: with tabs as the delimiter, a leading or
+        // trailing tab is an empty field, and the columns of messages are those of the line).
+        if (fast_row(l, h.delim, slot, r)) {
             rows.push_back(r);
             continue;
         }
-        split_fields(t, h.delim, f);
+        split_fields(l, h.delim, f);
         bool ok = true;
         for (std::size_t k = 0; k < cols.size(); ++k) {
             const auto c = static_cast<std::size_t>(cols[k]);
@@ -281,9 +291,7 @@ std::vector<Row> read_rows(LineReader& in, const Header& h, const std::vector<in
         }
         if (ok) rows.push_back(r);
     }
-    if (in.bad())
-        throw InputError({file, location_line(in.line_number() + 1), 0, ""},
-                         "read error; the log could not be read to its end");
+    throw_if_bad(in);
     return rows;
 }
 
@@ -337,9 +345,10 @@ void direction(double sa, double sb, const AxisAzimuth& a, double& inc, double& 
 }
 
 // hypot(x, y) > 1, decided without hypot for the usual short vector: x² + y² is within a few
-// ulps of the true square, so below 0.999999 the length is certainly below 1.
+// ulps of the true square, so below 0.999999 the length is certainly below 1. NaN goes to
+// hypot, which is +inf when the other component is infinite.
 bool longer_than_one(double x, double y) {
-    return x * x + y * y >= 0.999999 && std::hypot(x, y) > 1.0;
+    return !(x * x + y * y < 0.999999) && std::hypot(x, y) > 1.0;
 }
 
 void throw_if(std::vector<InputError>& errors) {
@@ -504,6 +513,7 @@ InclinometerLog read_log(LineReader& reader, const std::string& name, const LogR
         HeadThenRest buf(head, reader);
         std::istream is(&buf);
         SurveyReadResult r = read_survey_csv(is, name);
+        throw_if_bad(reader); // the rest came through read_raw, whose errors the stream cannot show
         log.survey = std::move(r.survey);
         log.warnings = std::move(r.warnings);
         return log;

@@ -77,7 +77,7 @@ public:
     struct Formatted {
         double value = 0;
         std::uint8_t size = 0; // bytes of `text`; 0: number(value) at each use
-        char text[40];
+        char text[48]; // format_number's room
     };
     Formatted format(double v) const;
     void number(const Formatted& f);
