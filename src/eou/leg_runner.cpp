@@ -99,14 +99,15 @@ void LegRunner::push(const WellGeometry& more) {
 
 void LegRunner::finish() { input_done_ = true; }
 
-WellGeometry LegRunner::slice(std::size_t from, std::size_t to) const {
-    WellGeometry g;
+const WellGeometry& LegRunner::slice(std::size_t from, std::size_t to) {
+    WellGeometry& g = slice_;
     const auto a = static_cast<long>(from - buf_base_), b = static_cast<long>(to - buf_base_);
     g.md.assign(buf_.md.begin() + a, buf_.md.begin() + b);
     g.inc.assign(buf_.inc.begin() + a, buf_.inc.begin() + b);
     g.azi.assign(buf_.azi.begin() + a, buf_.azi.begin() + b);
     g.tvd.assign(buf_.tvd.begin() + a, buf_.tvd.begin() + b);
     if (!buf_.time_h.empty()) g.time_h.assign(buf_.time_h.begin() + a, buf_.time_h.begin() + b);
+    else g.time_h.clear();
     return g;
 }
 

@@ -57,7 +57,8 @@ private:
     void route();
     void end_leg();
     double md_at(std::size_t k) const { return buf_.md[k - buf_base_]; }
-    WellGeometry slice(std::size_t from, std::size_t to) const; // [from, to) of the buffer
+    // [from, to) of the buffer, in slice_ (its storage reused: no fresh pages per chunk)
+    const WellGeometry& slice(std::size_t from, std::size_t to);
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
 
     const WellTools& tools_;
@@ -71,6 +72,7 @@ private:
     std::vector<std::vector<std::size_t>> leg_sources_; // [leg][local term] -> source
 
     WellGeometry buf_;          // stations [buf_base_, buf_base_ + size) not yet dropped
+    WellGeometry slice_;        // what slice() gives, until its next call
     std::size_t buf_base_ = 0;
     bool input_done_ = false;
 
