@@ -313,7 +313,7 @@ bool WellRun::next(Block &b) {
             r.cov.ev += tie.cov.ev;
         }
         require_finite(r.cov, m.source_name, r.line, r.md, r.inc, what);
-        r.k_sigma = m.settings.derive_rows ? derive(r.cov, k, m.settings.ellipsoid) : StationUncertainty{};
+        if (m.settings.derive_rows) r.k_sigma = derive(r.cov, k, m.settings.ellipsoid);
         r.validity = m.validity[leg].flags(r.index, m.last_inc, r.inc);
         m.last_inc = r.inc;
     }

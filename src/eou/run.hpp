@@ -67,7 +67,8 @@ struct RunSettings {
     PropagationOptions propagation;                          // per_term, term_vectors, time base
     double sigma = 2.0;                                      // K of the derived lengths
     bool ellipsoid = true; // derive the 3-D ellipsoid axes (StationUncertainty::ellipsoid)
-    // False: WellRun leaves StationRow::k_sigma zero, for a caller that derives it later with
+    // False: WellRun does not derive StationRow::k_sigma (it holds whatever the block's row
+    // held before: not to be read), for a caller that derives it later with
     // derive(cov, sigma, ellipsoid) (e.g. on another thread while the run computes on).
     bool derive_rows = true;
     // Names used when a covariance is not finite: the file (empty: the survey's source) and the

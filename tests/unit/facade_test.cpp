@@ -209,40 +209,6 @@ TEST(WellRun, StreamingEqualsWholeWell) {
     EXPECT_EQ(k, s.size());
 }
 
-// RunSettings::derive_rows off: the rows carry their covariances and zero K-sigma values (not
-// a previous block's), for a caller that derives them itself; derived, they equal the default.
-TEST(WellRun, RowsWithoutDerivedValuesCarryZero) {
-    const auto m = eou::io::load_model_file(source_path("models/iscwsa-mwd-rev5.yaml"));
-    std::ifstream none;
-    const auto s =
-        eou::io::read_survey_csv_file(source_path("surveys/iscwsa-1.csv"), none, {}).survey;
-    eou::RunSettings rs;
-    rs.cli.btotal = 50000;
-    rs.cli.dip = 72 * kDeg;
-    rs.cli.declination = -4 * kDeg;
-    rs.propagation.block_size = 5; // many blocks: each reuses the rows of the one before
-    const eou::WellResult whole = eou::run_well(eou::WellTools(m), s, rs);
-    rs.derive_rows = false;
-    VectorSource src(s, 7);
-    eou::WellRun run(eou::WellTools(m), src, rs);
-    eou::WellRun::Block b;
-    std::size_t k = 0, blocks = 0;
-    while (run.next(b)) {
-        ++blocks;
-        for (auto &r : b.rows) {
-            const auto &w = whole.rows[k++];
-            EXPECT_EQ(r.cov.nn, w.cov.nn);
-            EXPECT_EQ(r.k_sigma.sigma_n, 0.0);
-            EXPECT_EQ(r.k_sigma.horizontal.major, 0.0);
-            EXPECT_EQ(r.k_sigma.ellipsoid.axis[0], 0.0);
-            r.k_sigma = eou::derive(r.cov, rs.sigma, rs.ellipsoid); // as eou run's writer does
-            EXPECT_EQ(r.k_sigma.ellipsoid.axis[0], w.k_sigma.ellipsoid.axis[0]);
-        }
-    }
-    EXPECT_EQ(k, s.size());
-    EXPECT_GT(blocks, 2u);
-}
-
 // Every subcommand that writes a table writes the same JSON schema: an object with "meta" (array
 // of strings), "columns" (array of strings) and "rows" (array of objects keyed by column, every
 // key a column, every value a number, string or null).
