@@ -329,7 +329,7 @@ const char *parse_number_prefix(const char *first, const char *last, double &v) 
 
 bool parse_number(std::string_view s, double &v) {
     const char *const first = s.data(), *const last = first + s.size();
-    return parse_number_prefix(first, last, v) == last && !s.empty();
+    return !s.empty() && parse_number_prefix(first, last, v) == last;
 }
 
 } // namespace eou::io

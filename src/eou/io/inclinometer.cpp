@@ -8,13 +8,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <limits>
-#include <numeric>
 #include <sstream>
 #include <streambuf>
 
@@ -201,13 +198,6 @@ bool parse_double(std::string_view s, double& v) {
     return parse_number(s, v) && std::isfinite(v);
 }
 
-// Column position of field i in a delimited line (1-based), for messages.
-int column_of(std::string_view line, char delim, std::size_t field) {
-    std::vector<CsvField> fields;
-    split_fields(line, delim, fields);
-    return field < fields.size() ? fields[field].column : 0;
-}
-
 // A data row: its line and the values of the columns asked for (at most kMaxCols).
 constexpr std::size_t kMaxCols = 5;
 struct Row {
@@ -281,7 +271,7 @@ std::vector<Row> read_rows(LineReader& in, const Header& h, const std::vector<in
             const std::string_view text = trim_view(f[c].text);
             if (!parse_double(text, v)) {
                 if (errors.size() < kMaxErrors)
-                    errors.emplace_back(SourceLocation{file, line, column_of(l, h.delim, c), names[k]},
+                    errors.emplace_back(SourceLocation{file, line, f[c].column, names[k]},
                                         "column '" + names[k] + "': cannot parse \"" +
                                             std::string(text) + "\" as a finite number");
                 ok = false;
