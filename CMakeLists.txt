@@ -59,6 +59,8 @@ set(EOU_CORE_SOURCES
   src/eou/formula.cpp
   src/eou/fusion.cpp
   src/eou/geomag.cpp
+  src/eou/huge_pages.cpp
+  src/eou/inclinometer.cpp
   src/eou/grid_convergence.cpp
   src/eou/io/atomic_file.cpp
   src/eou/io/binary_log.cpp
@@ -69,7 +71,6 @@ set(EOU_CORE_SOURCES
   src/eou/io/datasheet_yaml.cpp
   src/eou/io/ekf_scenario.cpp
   src/eou/io/geomag_cof.cpp
-  src/eou/io/huge_pages.cpp
   src/eou/io/inclinometer.cpp
   src/eou/io/ipm_yaml.cpp
   src/eou/io/ipm_yaml_writer.cpp

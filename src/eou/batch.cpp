@@ -61,7 +61,10 @@ HoleRun process_hole(const std::string& hole, const std::vector<std::string>& fi
         ToolModel scaled;
         if (logs.size() == 1) {
             survey = std::move(logs.front().survey);
-            flags = std::move(logs.front().flags);
+            const std::vector<ReadingFlag>& read = logs.front().flags;
+            flags.resize(read.size());
+            for (std::size_t k = 0; k < read.size(); ++k)
+                if (read[k] != ReadingFlag::None) flags[k] = reading_flag_name(read[k]);
         } else {
             std::vector<const Survey*> ptrs;
             for (const auto& l : logs) ptrs.push_back(&l.survey);

@@ -111,6 +111,15 @@ void BM_InclinometerA0A180(benchmark::State& state) {
     });
 }
 
+// The same log read to its rows (io::read_log_readings), without the desurvey: the CSV reading
+// alone.
+void BM_InclinometerA0A180Read(benchmark::State& state) {
+    const std::string text = a0a180_text(static_cast<int>(state.range(0)));
+    run(state, text, [](std::istream& in) {
+        return eou::io::read_log_readings(in, "bench.csv").probe.depth.size();
+    });
+}
+
 // One reading at a time, as `eou survey --raw` streams them (the whole-log form adds a vector of
 // ~100 bytes per reading).
 // The same reader on a survey-format log (md, inc, azi): the reading without the A0/A180
@@ -135,6 +144,7 @@ void BM_RawSurveyCsv(benchmark::State& state) {
 
 BENCHMARK(BM_SurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_InclinometerA0A180)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_InclinometerA0A180Read)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_InclinometerSurvey)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RawSurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 

@@ -5,6 +5,7 @@
 #include "eou/io/inclinometer.hpp"
 
 #include "eou/error.hpp"
+#include "eou/inclinometer.hpp"
 #include "eou/survey.hpp"
 #include "eou/units.hpp"
 #include "test_util.hpp"
@@ -50,15 +51,16 @@ const Interval kDispIntervals[] = {
 };
 
 void expect_disp_intervals(const InclinometerLog& log, double azimuth_shift_deg) {
-    ASSERT_EQ(log.interval_inc.size(), 8u);
+    const eou::IntervalDirections iv = eou::interval_directions(log);
+    ASSERT_EQ(iv.inc.size(), 8u);
     for (std::size_t k = 1; k < 8; ++k) {
-        EXPECT_NEAR(log.interval_inc[k], std::asin(kDispIntervals[k].inc_sin), kTol) << "interval " << k;
+        EXPECT_NEAR(iv.inc[k], std::asin(kDispIntervals[k].inc_sin), kTol) << "interval " << k;
         if (kDispIntervals[k].inc_sin == 0) {
-            EXPECT_EQ(log.interval_azi[k], 0.0) << "vertical interval: azimuth 0 by convention";
+            EXPECT_EQ(iv.azi[k], 0.0) << "vertical interval: azimuth 0 by convention";
             continue;
         }
         const double expect = std::fmod(kDispIntervals[k].azi_deg + azimuth_shift_deg, 360.0) * kDeg;
-        EXPECT_NEAR(log.interval_azi[k], expect, 1e-12) << "interval " << k;
+        EXPECT_NEAR(iv.azi[k], expect, 1e-12) << "interval " << k;
     }
 }
 
@@ -81,9 +83,11 @@ TEST(InclinometerReader, DisplacementCentimetresEqualMillimetres) {
     const InclinometerLog mm = read_inclinometer_log_file(data("disp_hand.csv"));
     const InclinometerLog cm = read_inclinometer_log_file(data("disp_hand_cm.csv"));
     expect_disp_intervals(cm, 0.0);
+    const eou::LoggedDisplacement pm = eou::logged_displacement(mm), pc = eou::logged_displacement(cm);
+    ASSERT_EQ(pc.north.size(), mm.survey.size());
     for (std::size_t k = 0; k < mm.survey.size(); ++k) {
         EXPECT_NEAR(cm.survey.inc[k], mm.survey.inc[k], kTol);
-        EXPECT_NEAR(cm.logged_north[k], mm.logged_north[k], kTol);
+        EXPECT_NEAR(pc.north[k], pm.north[k], kTol);
     }
 }
 
@@ -104,13 +108,16 @@ TEST(InclinometerReader, DisplacementReintegratesToLoggedValues) {
     for (const char* file : {"disp_hand.csv", "disp_hand_cm.csv"}) {
         const InclinometerLog log = read_inclinometer_log_file(data(file));
         const auto& s = log.survey;
+        const eou::IntervalDirections iv = eou::interval_directions(log);
+        const eou::LoggedDisplacement logged = eou::logged_displacement(log);
+        ASSERT_EQ(logged.north.size(), s.size());
         double n = 0, e = 0;
         for (std::size_t k = 1; k < s.size(); ++k) {
             const double L = s.md[k] - s.md[k - 1];
-            n += L * std::sin(log.interval_inc[k]) * std::cos(log.interval_azi[k]);
-            e += L * std::sin(log.interval_inc[k]) * std::sin(log.interval_azi[k]);
-            EXPECT_NEAR(n, log.logged_north[k], kTol) << file << " depth " << s.md[k];
-            EXPECT_NEAR(e, log.logged_east[k], kTol) << file << " depth " << s.md[k];
+            n += L * std::sin(iv.inc[k]) * std::cos(iv.azi[k]);
+            e += L * std::sin(iv.inc[k]) * std::sin(iv.azi[k]);
+            EXPECT_NEAR(n, logged.north[k], kTol) << file << " depth " << s.md[k];
+            EXPECT_NEAR(e, logged.east[k], kTol) << file << " depth " << s.md[k];
         }
         for (auto method : {eou::PositionMethod::BalancedTangential, eou::PositionMethod::MinimumCurvature}) {
             const eou::Positions p = eou::compute_positions(s.md, s.inc, s.azi, method);
@@ -120,23 +127,24 @@ TEST(InclinometerReader, DisplacementReintegratesToLoggedValues) {
                 if (k > 0 && k + 1 < s.size()) {
                     const double L = s.md[k + 1] - s.md[k];
                     const double dv = std::hypot(
-                        std::sin(log.interval_inc[k + 1]) * std::cos(log.interval_azi[k + 1]) -
-                            std::sin(log.interval_inc[k]) * std::cos(log.interval_azi[k]),
-                        std::sin(log.interval_inc[k + 1]) * std::sin(log.interval_azi[k + 1]) -
-                            std::sin(log.interval_inc[k]) * std::sin(log.interval_azi[k]));
+                        std::sin(iv.inc[k + 1]) * std::cos(iv.azi[k + 1]) -
+                            std::sin(iv.inc[k]) * std::cos(iv.azi[k]),
+                        std::sin(iv.inc[k + 1]) * std::sin(iv.azi[k + 1]) -
+                            std::sin(iv.inc[k]) * std::sin(iv.azi[k]));
                     bound += L / 4 * dv;
                 }
-                const double err = std::hypot(p.north[k] - log.logged_north[k], p.east[k] - log.logged_east[k]);
+                const double err = std::hypot(p.north[k] - logged.north[k], p.east[k] - logged.east[k]);
                 EXPECT_LE(err, bound) << file << " depth " << s.md[k];
             }
-            EXPECT_NEAR(p.north.back(), log.logged_north.back(), extra) << "toe is exact";
-            EXPECT_NEAR(p.east.back(), log.logged_east.back(), extra) << "toe is exact";
+            EXPECT_NEAR(p.north.back(), logged.north.back(), extra) << "toe is exact";
+            EXPECT_NEAR(p.east.back(), logged.east.back(), extra) << "toe is exact";
         }
     }
 }
 
 TEST(InclinometerReader, A0A180HandValues) {
     const InclinometerLog log = read_inclinometer_log_file(data("a0a180_hand.csv"));
+    const eou::IntervalDirections iv = eou::interval_directions(log);
     EXPECT_EQ(log.format, LogFormat::A0A180);
     EXPECT_EQ(log.hole, "P7");
     // G = 25000: sin θ = (A0 - A180) / 2G.
@@ -148,9 +156,9 @@ TEST(InclinometerReader, A0A180HandValues) {
     EXPECT_DOUBLE_EQ(log.survey.md.front(), 0.5);
     EXPECT_DOUBLE_EQ(log.survey.md.back(), 4.0);
     for (std::size_t k = 0; k < 7; ++k) {
-        EXPECT_NEAR(std::sin(log.interval_inc[k + 1]), sin_expect[k], kTol) << "reading " << k;
+        EXPECT_NEAR(std::sin(iv.inc[k + 1]), sin_expect[k], kTol) << "reading " << k;
         if (sin_expect[k] > 0) {
-            EXPECT_NEAR(log.interval_azi[k + 1], azi_expect[k] * kDeg, 1e-12) << "reading " << k;
+            EXPECT_NEAR(iv.azi[k + 1], azi_expect[k] * kDeg, 1e-12) << "reading " << k;
         }
     }
     // Every checksum is 20: mean 20, σ 0, nothing flagged.
@@ -165,10 +173,11 @@ TEST(InclinometerReader, A0A180DegreesAndBottomUpOrder) {
     LogReadOptions o;
     o.probe_units = eou::io::ProbeUnits::Degrees;
     const InclinometerLog log = read_inclinometer_log(in, "x.csv", o);
+    const eou::IntervalDirections iv = eou::interval_directions(log);
     ASSERT_EQ(log.survey.size(), 3u) << "2 readings, 2 intervals";
     EXPECT_DOUBLE_EQ(log.survey.md[0], 0.5) << "sorted top-down";
     EXPECT_DOUBLE_EQ(log.survey.md[2], 1.5);
-    EXPECT_NEAR(log.interval_inc[1], 1.0 * kDeg, kTol) << "(1.5 - -0.5)/2 = 1 deg";
+    EXPECT_NEAR(iv.inc[1], 1.0 * kDeg, kTol) << "(1.5 - -0.5)/2 = 1 deg";
     EXPECT_EQ(log.survey.line[0], 4);
 }
 
@@ -187,14 +196,15 @@ TEST(InclinometerReader, ChecksumStatisticsAndFlaggedOutlier) {
     }
     std::istringstream in(s.str());
     const InclinometerLog log = read_inclinometer_log(in, "c.csv");
+    const eou::IntervalDirections iv = eou::interval_directions(log);
     EXPECT_NEAR(log.checksum_a.mean, 21.05, 1e-12);
     double ss = 0;
     for (double x : c) ss += (x - 21.05) * (x - 21.05);
     EXPECT_NEAR(log.checksum_a.sigma, std::sqrt(ss / 39), 1e-12);
     EXPECT_EQ(log.flagged, 1u);
-    EXPECT_EQ(log.flags[11], "checksum-A") << "the station at the foot of reading 10's interval";
+    EXPECT_EQ(log.flags[11], eou::ReadingFlag::ChecksumA) << "the station at the foot of reading 10's interval";
     EXPECT_EQ(log.survey.size(), 41u) << "flagged readings are kept (40 intervals)";
-    EXPECT_NEAR(std::sin(log.interval_inc[11]), 0.02, kTol) << "the checksum does not enter the tilt";
+    EXPECT_NEAR(std::sin(iv.inc[11]), 0.02, kTol) << "the checksum does not enter the tilt";
     EXPECT_EQ(log.warnings.size(), 1u);
     EXPECT_NE(log.warnings[0].find("c.csv:13"), std::string::npos) << log.warnings[0];
 }
@@ -230,7 +240,7 @@ TEST(InclinometerReader, ChecksumRoundingIsNotSpread) {
     EXPECT_GT(one.checksum_a.sigma, 0.0);
     EXPECT_EQ(one.checksum_b.sigma, 0.0);
     EXPECT_EQ(one.flagged, 1u);
-    EXPECT_EQ(one.flags[100], "checksum-A") << "the foot of reading 100's interval";
+    EXPECT_EQ(one.flags[100], eou::ReadingFlag::ChecksumA) << "the foot of reading 100's interval";
 }
 
 // The same hole as N = 50 A0/A180 readings (0.5 .. 25 m, wheel base 0.5 m, depth at the top
@@ -254,13 +264,14 @@ TEST(InclinometerReader, A0A180AndDisplacementOfTheSameHoleAgree) {
     const InclinometerLog la = read_inclinometer_log(ia, "a.csv"), ld = read_inclinometer_log(id, "d.csv");
     ASSERT_EQ(la.survey.size(), 51u);
     ASSERT_EQ(ld.survey.size(), 51u);
+    const eou::LoggedDisplacement pa = eou::logged_displacement(la), pd = eou::logged_displacement(ld);
     EXPECT_DOUBLE_EQ(la.survey.md.back() - la.survey.md.front(), 25.0);
     for (std::size_t k = 0; k < 51; ++k) {
         EXPECT_DOUBLE_EQ(la.survey.md[k], ld.survey.md[k]) << k;
         EXPECT_NEAR(la.survey.inc[k], ld.survey.inc[k], 1e-15) << k;
         EXPECT_NEAR(la.survey.azi[k], ld.survey.azi[k], 1e-12) << k;
-        EXPECT_NEAR(la.logged_north[k], ld.logged_north[k], 1e-15) << k;
-        EXPECT_NEAR(la.logged_east[k], ld.logged_east[k], 1e-15) << k;
+        EXPECT_NEAR(pa.north[k], pd.north[k], 1e-15) << k;
+        EXPECT_NEAR(pa.east[k], pd.east[k], 1e-15) << k;
     }
     LogReadOptions bottom;
     bottom.reading_depth = eou::io::ReadingDepth::BottomWheel;
@@ -278,7 +289,8 @@ TEST(InclinometerReader, A0A180GapAndOverlap) {
     const InclinometerLog g = read_inclinometer_log(gap, "g.csv");
     ASSERT_EQ(g.survey.size(), 5u);
     EXPECT_DOUBLE_EQ(g.survey.md.back(), 2.5);
-    EXPECT_EQ(g.flags[3], "gap");
+    EXPECT_EQ(g.flags[3], eou::ReadingFlag::Gap);
+    EXPECT_STREQ(eou::reading_flag_name(g.flags[3]), "gap");
     ASSERT_EQ(g.warnings.size(), 1u);
     EXPECT_NE(g.warnings[0].find("g.csv:4: 0.5 m between"), std::string::npos) << g.warnings[0];
     LogReadOptions o;

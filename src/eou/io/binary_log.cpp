@@ -1,6 +1,6 @@
 // Raw binary sensor logs for `eou allan --dtype` (see sensor_log.hpp, BinaryLogOptions).
 #include "eou/io/sensor_log.hpp"
-#include "eou/io/huge_pages.hpp"
+#include "eou/huge_pages.hpp"
 #include "eou/io/text.hpp"
 
 #include "eou/error.hpp"

@@ -2,7 +2,7 @@
 // binary logs are in binary_log.cpp. About 900 lines: the two CSV readers share the column,
 // unit and error conventions kept here, and the sensor log rows are read in blocks (below).
 #include "eou/io/text.hpp"
-#include "eou/io/huge_pages.hpp"
+#include "eou/huge_pages.hpp"
 #include "eou/io/sensor_log.hpp"
 
 #include "eou/error.hpp"

@@ -8,7 +8,7 @@
 #include <iterator>
 #include <vector>
 
-namespace eou::io {
+namespace eou {
 
 // Asks for huge pages on the whole 2 MiB-aligned pages inside [p, p + bytes) when the range
 // spans at least 4 MiB; nothing otherwise, or where the system has no such advice.
@@ -30,4 +30,4 @@ template <class T> void reserve_huge(std::vector<T> &v, std::size_t n) {
     v.swap(fresh);
 }
 
-} // namespace eou::io
+} // namespace eou

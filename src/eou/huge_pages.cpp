@@ -1,5 +1,5 @@
 // See huge_pages.hpp.
-#include "eou/io/huge_pages.hpp"
+#include "eou/huge_pages.hpp"
 
 #include <cstdint>
 
@@ -7,7 +7,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace eou::io {
+namespace eou {
 
 namespace {
 
@@ -47,4 +47,4 @@ void populate_pages(void *p, std::size_t bytes) noexcept {
 #endif
 }
 
-} // namespace eou::io
+} // namespace eou
