@@ -104,7 +104,10 @@ void BM_SurveyCsv(benchmark::State& state) {
     });
 }
 
-void BM_InclinometerA0A180(benchmark::State& state) {
+// An a0a180 log read and desurveyed (io::read_inclinometer_log): the reading below plus the
+// mathematics of eou/inclinometer.hpp (checksums, the displacement profile, two directions per
+// station).
+void BM_InclinometerA0A180Desurvey(benchmark::State& state) {
     const std::string text = a0a180_text(static_cast<int>(state.range(0)));
     run(state, text, [](std::istream& in) {
         return eou::io::read_inclinometer_log(in, "bench.csv").survey.md.size();
@@ -143,7 +146,7 @@ void BM_RawSurveyCsv(benchmark::State& state) {
 }
 
 BENCHMARK(BM_SurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
-BENCHMARK(BM_InclinometerA0A180)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_InclinometerA0A180Desurvey)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_InclinometerA0A180Read)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_InclinometerSurvey)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RawSurveyCsv)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->MinTime(2);
