@@ -471,4 +471,148 @@ TEST(InclinometerReader, ErrorsCarryFileAndLine) {
     EXPECT_THROW(read_inclinometer_log(toolarge, "t.csv"), eou::InputError);
 }
 
+// The two steps of read_inclinometer_log, read_log_readings (the rows as written, in file order)
+// and desurvey_log, give the same log as the one call, for each format.
+TEST(InclinometerReader, ReadingsThenDesurveyIsTheWholeRead) {
+    for (const char* file : {"a0a180_hand.csv", "disp_hand.csv", "disp_hand_cm.csv"}) {
+        const InclinometerLog whole = read_inclinometer_log_file(data(file));
+        eou::io::LogReadings r = eou::io::read_log_readings_file(data(file));
+        EXPECT_EQ(r.format, whole.format) << file;
+        EXPECT_TRUE(r.survey.md.empty()) << file << ": no stations before the desurvey";
+        const InclinometerLog two = eou::io::desurvey_log(std::move(r), LogReadOptions{});
+        EXPECT_EQ(two.hole, whole.hole) << file;
+        EXPECT_EQ(two.survey.source, whole.survey.source) << file;
+        EXPECT_EQ(two.survey.metadata, whole.survey.metadata) << file;
+        EXPECT_EQ(two.survey.md, whole.survey.md) << file;
+        EXPECT_EQ(two.survey.inc, whole.survey.inc) << file;
+        EXPECT_EQ(two.survey.azi, whole.survey.azi) << file;
+        EXPECT_EQ(two.survey.line, whole.survey.line) << file;
+        EXPECT_EQ(two.disp_a, whole.disp_a) << file;
+        EXPECT_EQ(two.flags, whole.flags) << file;
+        EXPECT_EQ(two.flags.size(), whole.survey.size()) << file;
+    }
+    // The rows of a0a180_hand.csv as written: 7 readings from line 6.
+    const eou::io::LogReadings r = eou::io::read_log_readings_file(data("a0a180_hand.csv"));
+    ASSERT_EQ(r.probe.depth.size(), 7u);
+    EXPECT_EQ(r.probe.line.front(), 6);
+    EXPECT_EQ(r.probe.depth[1], 1.0);
+    EXPECT_EQ(r.probe.a0[1], 1010.0);
+    EXPECT_EQ(r.probe.a180[1], -990.0);
+    EXPECT_EQ(r.probe.b0[2], 1010.0);
+    EXPECT_EQ(r.probe.b180[6], 510.0);
+    EXPECT_EQ(r.hole, "P7");
+}
+
+// The reader sizes its arrays from the input's size and the mean length of the first rows;
+// the estimate is only a capacity. Rows much longer, then much shorter, than the first ones
+// (an unused note column), and the reverse, read the same from a stream that can tell its size
+// and from one that cannot; the values are those written.
+TEST(InclinometerReader, RowArraysDoNotDependOnTheSizeEstimate) {
+    struct NoSeek : std::streambuf {
+        explicit NoSeek(const std::string& s) {
+            char* p = const_cast<char*>(s.data());
+            setg(p, p, p + s.size());
+        }
+    };
+    for (const bool long_first : {true, false}) {
+        std::ostringstream o;
+        o << "depth,A0,A180,B0,B180,note\n";
+        const std::string note(200, 'x');
+        const int n = 30000;
+        for (int k = 1; k <= n; ++k)
+            o << 0.5 * k << ',' << k % 97 << ',' << -(k % 89) << ',' << k % 13 << ",-3,"
+              << ((k <= 5000) == long_first ? note : "") << '\n';
+        const std::string text = o.str();
+        std::istringstream seekable(text);
+        const eou::io::LogReadings a = eou::io::read_log_readings(seekable, "n.csv");
+        NoSeek buf(text);
+        std::istream unseekable(&buf);
+        const eou::io::LogReadings b = eou::io::read_log_readings(unseekable, "n.csv");
+        ASSERT_EQ(a.probe.depth.size(), static_cast<std::size_t>(n));
+        for (int k = 1; k <= n; k += 997) {
+            const auto i = static_cast<std::size_t>(k - 1);
+            EXPECT_EQ(a.probe.depth[i], 0.5 * k);
+            EXPECT_EQ(a.probe.a0[i], k % 97);
+            EXPECT_EQ(a.probe.a180[i], -(k % 89));
+            EXPECT_EQ(a.probe.b0[i], k % 13);
+            EXPECT_EQ(a.probe.b180[i], -3.0);
+            EXPECT_EQ(a.probe.line[i], k + 1);
+        }
+        for (const eou::io::LogReadings* r : {&b}) {
+            EXPECT_EQ(r->probe.depth, a.probe.depth);
+            EXPECT_EQ(r->probe.a0, a.probe.a0);
+            EXPECT_EQ(r->probe.a180, a.probe.a180);
+            EXPECT_EQ(r->probe.b0, a.probe.b0);
+            EXPECT_EQ(r->probe.b180, a.probe.b180);
+            EXPECT_EQ(r->probe.line, a.probe.line);
+        }
+    }
+}
+
+// The mathematics without a file: N readings of the same tilt, sinθ = 0.02 along A (A0 - A180
+// = 2G·0.02 = 1000 with G = 25000) and 0.01 along B, wheel base 0.5 m from the spacing. Every
+// interval and station has sin I = |(0.02, 0.01)|, the azimuth atan2(0.01, 0.02) with the A axis
+// north, and the profile grows by L·(0.02, 0.01) per reading from 0 at the top of the first.
+TEST(InclinometerDesurvey, ConstantTiltClosedForm) {
+    eou::ProbeReadings r;
+    r.source = "in-memory";
+    const std::size_t n = 6;
+    for (std::size_t k = 0; k < n; ++k) {
+        r.depth.push_back(1.0 + 0.5 * static_cast<double>(k));
+        r.a0.push_back(520), r.a180.push_back(-480); // checksum 40
+        r.b0.push_back(255), r.b180.push_back(-245); // checksum 10
+        r.line.push_back(static_cast<int>(k) + 2);
+    }
+    const InclinometerLog log = eou::desurvey_a0a180(std::move(r), eou::ProbeOptions{});
+    ASSERT_EQ(log.survey.size(), n + 1);
+    const double sin_i = std::hypot(0.02, 0.01), azi = std::atan2(0.01, 0.02);
+    for (std::size_t k = 0; k <= n; ++k) {
+        EXPECT_NEAR(log.survey.md[k], 1.0 + 0.5 * static_cast<double>(k), 1e-15) << k;
+        EXPECT_NEAR(std::sin(log.survey.inc[k]), sin_i, 1e-15) << k;
+        EXPECT_NEAR(log.survey.azi[k], azi, 1e-15) << k;
+        EXPECT_NEAR(log.disp_a[k], 0.5 * 0.02 * static_cast<double>(k), 1e-15) << k;
+        EXPECT_NEAR(log.disp_b[k], 0.5 * 0.01 * static_cast<double>(k), 1e-15) << k;
+        EXPECT_EQ(log.flags[k], eou::ReadingFlag::None) << k;
+    }
+    EXPECT_EQ(log.survey.line.front(), 2);
+    EXPECT_EQ(log.survey.line.back(), static_cast<int>(n) + 1);
+    EXPECT_DOUBLE_EQ(log.checksum_a.mean, 40.0);
+    EXPECT_DOUBLE_EQ(log.checksum_b.mean, 10.0);
+    const eou::IntervalDirections iv = eou::interval_directions(log);
+    for (std::size_t k = 1; k <= n; ++k) EXPECT_NEAR(std::sin(iv.inc[k]), sin_i, 1e-15) << k;
+    // A axis east: everything turns by 90 degrees.
+    eou::ProbeOptions east;
+    east.a_axis_azimuth = 90 * kDeg;
+    eou::ProbeReadings r2;
+    r2.source = "in-memory";
+    r2.depth = {1.0, 1.5};
+    r2.a0 = {520, 520}, r2.a180 = {-480, -480}, r2.b0 = {255, 255}, r2.b180 = {-245, -245};
+    r2.line = {2, 3};
+    const InclinometerLog turned = eou::desurvey_a0a180(std::move(r2), east);
+    EXPECT_NEAR(turned.survey.azi[1], azi + 90 * kDeg, 1e-15);
+    const eou::LoggedDisplacement ne = eou::logged_displacement(turned);
+    EXPECT_NEAR(ne.north[2], -2 * 0.5 * 0.01, 1e-15) << "B points south";
+    EXPECT_NEAR(ne.east[2], 2 * 0.5 * 0.02, 1e-15);
+}
+
+// Errors found before the desurvey (rows the reader could not read) are reported with the
+// desurvey's own, in that order.
+TEST(InclinometerDesurvey, EarlierErrorsAreReportedWithItsOwn) {
+    eou::ProbeReadings r;
+    r.source = "e.csv";
+    r.depth = {0.5, 1.0};
+    r.a0 = {60000, 10}, r.a180 = {-60000, 10}, r.b0 = {0, 0}, r.b180 = {0, 0}; // sinθ = 2.4
+    r.line = {2, 4};
+    std::vector<eou::InputError> before{eou::InputError({"e.csv", 3, 5, "A0"}, "cannot parse")};
+    try {
+        eou::desurvey_a0a180(std::move(r), eou::ProbeOptions{}, before);
+        FAIL() << "a tilt beyond 1 accepted";
+    } catch (const eou::InputErrors& e) {
+        ASSERT_EQ(e.errors().size(), 2u);
+        EXPECT_EQ(e.errors()[0].where().line, 3);
+        EXPECT_EQ(e.errors()[1].where().line, 2);
+        EXPECT_NE(e.errors()[1].message().find("sin(tilt) = 2.4"), std::string::npos) << e.errors()[1].message();
+    }
+}
+
 } // namespace
