@@ -200,9 +200,9 @@ bool parse_double(std::string_view s, double& v) {
 }
 
 // The columns asked of the data rows: each value goes to its array, as does the row's line.
-// The arrays are sized once from the input's size when it is known (`size_hint`, bytes after
-// the head): after the first rows, the rows to come are estimated from their mean length, so
-// that the arrays are neither copied as they grow nor faulted in twice.
+// The arrays are sized from the input's size when it is known (`size_hint`, bytes after the
+// head): after the first 4096 rows, the rows to come are estimated from their mean length, so
+// that the arrays are neither copied as they grow nor faulted in twice; otherwise they double.
 constexpr std::size_t kMaxCols = 5;
 struct RowSink {
     std::vector<std::vector<double>*> column; // one per column read
@@ -212,9 +212,14 @@ struct RowSink {
         const std::size_t rows = line->size();
         std::size_t n = std::max<std::size_t>(4096, 2 * rows);
         if (size_hint > bytes_so_far && rows > 0) {
+            // The estimate, at least 1.5 times the rows so far (a low estimate met again grows
+            // geometrically) and at most 1024 times (a tail that is not rows, a giant comment,
+            // reserves at most that much address space, untouched).
             const double per_row = static_cast<double>(bytes_so_far) / static_cast<double>(rows);
             const double rest = static_cast<double>(size_hint - bytes_so_far) / per_row;
-            n = rows + static_cast<std::size_t>(1.02 * rest) + 64;
+            const double estimate = static_cast<double>(rows) + 1.02 * rest + 64;
+            n = static_cast<std::size_t>(std::clamp(estimate, 1.5 * static_cast<double>(rows),
+                                                    1024.0 * static_cast<double>(rows)));
         }
         for (std::vector<double>* c : column) reserve_huge(*c, n);
         reserve_huge(*line, n);
