@@ -84,7 +84,7 @@ bool judge_columns(const OverlapCliOptions &o, const OverlapRun &run,
 
 int execute(const OverlapCliOptions &o, Context &ctx) {
     const io::Format format = io::parse_format(o.format);
-    OverlapRun run = run_overlap(o.in, ctx, true); // streamed: the columns are not held
+    OverlapRun run = run_overlap(o.in, ctx); // the columns are not held
     std::vector<std::string> comments;
     const bool columns_pass = judge_columns(o, run, comments);
     io::AtomicFile file(o.output, ctx.out);

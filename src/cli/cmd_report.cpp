@@ -226,7 +226,7 @@ int execute(const ReportCliOptions &o, Context &ctx) {
         oi.well = o.well;
         // Streamed: the columns are not held; each pair's plotted series are reduced as its rows
         // pass again (svg::Decimator, the points the plot draws).
-        OverlapRun run = run_overlap(oi, ctx, true);
+        OverlapRun run = run_overlap(oi, ctx);
         ReportOverlap ro;
         ro.column_names = o.surveys;
         ro.pairs = run.pairs;

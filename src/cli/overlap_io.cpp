@@ -79,7 +79,7 @@ std::string overlap_verdict(const OverlapRun &run, const OverlapPairResult &p) {
            " m) = " + num(r.p_below, 4) + " > " + num(1.0 - o.confidence, 4);
 }
 
-OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
+OverlapRun run_overlap(const OverlapInputs &in, Context &ctx) {
     OverlapRun run;
     if (in.surveys.size() < 2)
         throw Error("--survey: the overlap check needs at least two surveys (columns), got " +
@@ -130,81 +130,59 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream) {
     rs.cli = cli_params;
     rs.sigma = o.sigma;
     rs.propagation.time = in.well.time_base();
-    if (!stream) {
-        for (std::size_t i = 0; i < in.surveys.size(); ++i) {
-            io::SurveyReadResult read =
-                io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
+    // The surveys are held, not the columns; each pair runs both its columns block by block
+    // (stream_overlap_pair), here to judge it and again when the rows are written
+    // (write_overlap_table). Warnings in the order of the columns.
+    run.tools = std::make_unique<WellTools>(model);
+    std::vector<std::string> not_cancelled;
+    std::size_t rows_before = 0;
+    std::string non_finite; // the first non-finite cell's message
+    for (std::size_t i = 0; i < in.surveys.size(); ++i) {
+        io::SurveyReadResult read =
+            io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
+        run.surveys.push_back(std::move(read.survey));
+        run.inputs.push_back({run.tools.get(), nullptr, rs, in.surveys[i], heads[i].north,
+                              heads[i].east});
+        if (i == 0) {
             for (const auto &w : read.warnings)
                 ctx.warn(w);
-            std::vector<std::string> warnings;
-            run.columns.push_back(make_overlap_column(WellTools(model), read.survey, rs,
-                                                      in.surveys[i], heads[i].north,
-                                                      heads[i].east, &warnings));
-            for (const auto &w : warnings)
-                ctx.warn(w);
+            continue;
         }
-        for (const auto &c : run.columns.front().global_not_cancelled)
-            ctx.warn("term " + c +
-                     " is global but not one error vector per station (section-split "
-                     "or random walk); treated as independent between columns (conservative)");
-        for (std::size_t i = 0; i + 1 < run.columns.size(); ++i)
-            run.pairs.push_back(
-                check_overlap_pair(run.columns[i], i, run.columns[i + 1], i + 1, o));
-    } else {
-        // Streamed: the surveys are held, not the columns; each pair runs both its columns
-        // block by block (stream_overlap_pair), here to judge it and again when the rows are
-        // written (write_overlap_table). Warnings in the order of the columns, as above.
-        run.tools = std::make_unique<WellTools>(model);
-        std::vector<std::string> not_cancelled;
-        std::size_t rows_before = 0;
-        std::string non_finite; // the first non-finite cell's message
-        for (std::size_t i = 0; i < in.surveys.size(); ++i) {
-            io::SurveyReadResult read =
-                io::read_survey_csv_file(in.surveys[i], ctx.in, in.well.read_options());
-            run.surveys.push_back(std::move(read.survey));
-            run.inputs.push_back({run.tools.get(), nullptr, rs, in.surveys[i], heads[i].north,
-                                  heads[i].east});
-            if (i == 0) {
-                for (const auto &w : read.warnings)
-                    ctx.warn(w);
-                continue;
-            }
-            for (std::size_t k = 0; k < run.inputs.size(); ++k)
-                run.inputs[k].survey = &run.surveys[k];
-            std::vector<std::string> warnings_a, warnings_b;
-            run.p_below.emplace_back();
-            const auto check = [&](const OverlapRow &r) {
-                if (!non_finite.empty())
-                    return;
-                const double cells[] = {r.md, r.planned_distance, r.distance, r.planned_overlap,
-                                        r.overlap, r.sigma_distance,
-                                        r.sigma_overlap ? *r.sigma_overlap : 0.0, r.rel.nn,
-                                        r.rel.ee, r.rel.ne, r.p_below};
-                for (std::size_t j = 0; j < std::size(cells) && non_finite.empty(); ++j)
-                    if (!std::isfinite(cells[j]))
-                        non_finite = non_finite_message(j + 1, rows_before + 1);
-                ++rows_before;
-            };
-            run.pairs.push_back(stream_overlap_pair(run.inputs[i - 1], i - 1, run.inputs[i], i, o,
-                                                    check, run.p_below.back(),
-                                                    i == 1 ? &warnings_a : nullptr, &warnings_b,
-                                                    i == 1 ? &not_cancelled : nullptr));
-            for (const auto &w : warnings_a)
-                ctx.warn(w);
-            for (const auto &w : read.warnings)
-                ctx.warn(w);
-            for (const auto &w : warnings_b)
-                ctx.warn(w);
-        }
-        for (const auto &c : not_cancelled)
-            ctx.warn("term " + c +
-                     " is global but not one error vector per station (section-split "
-                     "or random walk); treated as independent between columns (conservative)");
-        // Every user of the run (the table, the report) stops here: a verdict or a plot of a
-        // non-finite number would be wrong (io::write_table's check and message).
-        if (!non_finite.empty())
-            throw NumericError(non_finite);
+        for (std::size_t k = 0; k < run.inputs.size(); ++k)
+            run.inputs[k].survey = &run.surveys[k];
+        std::vector<std::string> warnings_a, warnings_b;
+        run.p_below.emplace_back();
+        const auto check = [&](const OverlapRow &r) {
+            if (!non_finite.empty())
+                return;
+            const double cells[] = {r.md, r.planned_distance, r.distance, r.planned_overlap,
+                                    r.overlap, r.sigma_distance,
+                                    r.sigma_overlap ? *r.sigma_overlap : 0.0, r.rel.nn,
+                                    r.rel.ee, r.rel.ne, r.p_below};
+            for (std::size_t j = 0; j < std::size(cells) && non_finite.empty(); ++j)
+                if (!std::isfinite(cells[j]))
+                    non_finite = non_finite_message(j + 1, rows_before + 1);
+            ++rows_before;
+        };
+        run.pairs.push_back(stream_overlap_pair(run.inputs[i - 1], i - 1, run.inputs[i], i, o,
+                                                check, run.p_below.back(),
+                                                i == 1 ? &warnings_a : nullptr, &warnings_b,
+                                                i == 1 ? &not_cancelled : nullptr));
+        for (const auto &w : warnings_a)
+            ctx.warn(w);
+        for (const auto &w : read.warnings)
+            ctx.warn(w);
+        for (const auto &w : warnings_b)
+            ctx.warn(w);
     }
+    for (const auto &c : not_cancelled)
+        ctx.warn("term " + c +
+                 " is global but not one error vector per station (section-split "
+                 "or random walk); treated as independent between columns (conservative)");
+    // Every user of the run (the table, the report) stops here: a verdict or a plot of a
+    // non-finite number would be wrong (io::write_table's check and message).
+    if (!non_finite.empty())
+        throw NumericError(non_finite);
 
     auto &h = run.header;
     h.push_back(std::string("eou ") + EOU_VERSION + " overlap");
@@ -254,16 +232,7 @@ void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format fo
             row.emplace_back(v);
         row.emplace_back(static_cast<std::int64_t>(r.p_below > 1.0 - run.options.confidence));
     };
-    const bool streamed = !run.inputs.empty(); // non-finite cells were refused by run_overlap
-    std::size_t i = 0;
-    for (const auto &p : run.pairs)
-        for (const auto &r : p.rows) {
-            cells(std::string(), r);
-            for (std::size_t j = 0; j < row.size(); ++j)
-                if (const double *v = std::get_if<double>(&row[j]); v && !std::isfinite(*v))
-                    throw NumericError(non_finite_message(j, i + 1));
-            ++i;
-        }
+    // Non-finite cells were refused by run_overlap, before anything is written.
     std::vector<std::string> comments = run.header;
     comments.push_back("sigma_overlap empty where overlap = 0 (first-order sigma undefined)");
     comments.insert(comments.end(), more_comments.begin(), more_comments.end());
@@ -277,11 +246,6 @@ void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format fo
             cells(name, r);
             w.row(row);
         };
-        if (!streamed) {
-            for (const auto &r : p.rows)
-                write(r);
-            continue;
-        }
         for_each_overlap_row(run, k, write);
     }
     w.finish();

@@ -37,9 +37,8 @@ using io::read_head_offsets;
 
 struct OverlapRun {
     OverlapOptions options;
-    std::vector<OverlapColumn> columns;   // held (not streamed)
-    std::vector<OverlapPairResult> pairs; // rows held only when not streamed
-    // Streamed: the model, the surveys and each column's inputs, kept for the second pass of
+    std::vector<OverlapPairResult> pairs; // verdicts, without rows (computed again as written)
+    // The model, the surveys and each column's inputs, kept for the second pass of
     // write_overlap_table; each pair's p_below by row (8 B per common depth).
     std::unique_ptr<ToolModel> model;
     std::unique_ptr<WellTools> tools;
@@ -51,10 +50,10 @@ struct OverlapRun {
 };
 
 // Reads everything and checks every adjacent pair. Throws InputError/ModelError on bad input,
-// and NumericError (streamed) when a cell of the table would not be finite.
-// `stream`: the columns are not held, only the surveys (stream_overlap_pair, overlap.hpp), and
-// pairs have no rows; write_overlap_table computes them again as it writes (same bytes).
-OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream = false);
+// and NumericError when a cell of the table would not be finite. The columns are not held,
+// only the surveys (stream_overlap_pair, overlap.hpp), and pairs have no rows;
+// write_overlap_table computes them again as it writes.
+OverlapRun run_overlap(const OverlapInputs &in, Context &ctx);
 
 // Writes the table: one row per pair and common depth, formatted as they are written (no
 // whole table of cells is built); `more_comments` follow the header's lines. Throws
@@ -62,7 +61,7 @@ OverlapRun run_overlap(const OverlapInputs &in, Context &ctx, bool stream = fals
 void write_overlap_table(std::ostream &out, const OverlapRun &run, io::Format format,
                          const std::vector<std::string> &more_comments = {});
 
-// The rows of pair k of a streamed run, computed again in order (p_below from the first pass).
+// The rows of pair k of a run, computed again in order (p_below from the first pass).
 void for_each_overlap_row(const OverlapRun &run, std::size_t k,
                           const std::function<void(const OverlapRow &)> &row);
 
