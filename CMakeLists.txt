@@ -59,9 +59,9 @@ set(EOU_CORE_SOURCES
   src/eou/formula.cpp
   src/eou/fusion.cpp
   src/eou/geomag.cpp
+  src/eou/grid_convergence.cpp
   src/eou/huge_pages.cpp
   src/eou/inclinometer.cpp
-  src/eou/grid_convergence.cpp
   src/eou/io/atomic_file.cpp
   src/eou/io/binary_log.cpp
   src/eou/io/clearance_inputs.cpp

@@ -5,7 +5,9 @@
 #include "eou/units.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -26,6 +28,42 @@ std::string fmt(double v) {
 void throw_if(std::vector<InputError>& errors) {
     if (errors.size() == 1) throw errors.front();
     if (!errors.empty()) throw InputErrors(std::move(errors));
+}
+
+// The readings' arrays as the desurvey needs them: all of one length (else Error, a caller's
+// mistake), every value finite (else an InputError at the row's line, collected, and false:
+// the caller throws them with those found before, as nothing can be computed from them).
+bool check_readings(const std::vector<double>& depth, const std::vector<int>& line,
+                    std::initializer_list<std::pair<const char*, const std::vector<double>*>> columns,
+                    const std::string& source, std::vector<InputError>& errors) {
+    const std::size_t n = depth.size();
+    bool same = line.size() == n;
+    for (const auto& [name, c] : columns) same = same && c->size() == n;
+    if (!same) {
+        std::string sizes = "depth " + std::to_string(n) + ", line " + std::to_string(line.size());
+        for (const auto& [name, c] : columns) sizes += std::string(", ") + name + " " + std::to_string(c->size());
+        throw Error(source + ": the readings' columns differ in length (" + sizes + "); expected one value per row in each");
+    }
+    const auto all_finite = [](const std::vector<double>& v) {
+        bool ok = true;
+        for (double x : v) ok &= std::isfinite(x);
+        return ok;
+    };
+    bool finite = all_finite(depth);
+    for (const auto& [name, c] : columns) finite = finite && all_finite(*c);
+    if (finite) return true;
+    for (std::size_t k = 0; k < n; ++k) {
+        bool row = std::isfinite(depth[k]);
+        for (const auto& [name, c] : columns) row = row && std::isfinite((*c)[k]);
+        if (row) continue;
+        if (!std::isfinite(depth[k]) && errors.size() < kMaxErrors)
+            errors.emplace_back(SourceLocation{source, line[k], 0, "depth"}, "depth is not a finite number");
+        for (const auto& [name, c] : columns)
+            if (!std::isfinite((*c)[k]) && errors.size() < kMaxErrors)
+                errors.emplace_back(SourceLocation{source, line[k], 0, name},
+                                    std::string("column '") + name + "' is not a finite number");
+    }
+    return false;
 }
 
 // Sorts the rows by depth when they are not in order (inclinometer software often lists
@@ -192,6 +230,7 @@ void check_probe_options(const ProbeOptions& o) {
 
 InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_azimuth,
                                       std::vector<InputError> errors) {
+    if (!check_readings(r.depth, r.line, {{"A", &r.a}, {"B", &r.b}}, r.source, errors)) throw_if(errors);
     sort_and_check_depths(r.depth, r.line, {&r.a, &r.b}, r.source, errors);
     const std::size_t n = r.depth.size();
     if (errors.empty() && n < 2)
@@ -212,11 +251,18 @@ InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_az
     p.line = std::move(r.line);
     p.flag.assign(n, ReadingFlag::None);
     stations_from_profile(std::move(p), a_axis_azimuth, r.source, log, errors);
+    // The arrays were the reader's, sized from an estimate of the rows: not kept much larger.
+    for (std::vector<double>* v : {&log.survey.md, &log.disp_a, &log.disp_b})
+        if (v->capacity() > v->size() + v->size() / 4 + 64) v->shrink_to_fit();
+    if (log.survey.line.capacity() > n + n / 4 + 64) log.survey.line.shrink_to_fit();
     return log;
 }
 
 InclinometerLog desurvey_a0a180(ProbeReadings&& r, const ProbeOptions& o, std::vector<InputError> errors) {
     check_probe_options(o);
+    if (!check_readings(r.depth, r.line, {{"A0", &r.a0}, {"A180", &r.a180}, {"B0", &r.b0}, {"B180", &r.b180}},
+                        r.source, errors))
+        throw_if(errors);
     sort_and_check_depths(r.depth, r.line, {&r.a0, &r.a180, &r.b0, &r.b180}, r.source, errors);
     const std::string& name = r.source;
     const std::size_t n = r.depth.size();

@@ -107,8 +107,10 @@ struct ProbeReadings {
 // Throws Error for a probe constant that is not > 0.
 void check_probe_options(const ProbeOptions& o);
 
-// The stations of a log. `errors` are those already found in the same log (rows that could not
-// be read): they are reported together with the ones found here, up to 20, as InputError(s).
+// The stations of a log. The rows may come in any depth order (they are sorted, stably); every
+// array has one value per row (else Error) and every value is finite (else InputError at the
+// row's line). `errors` are those already found in the same log (rows that could not be read):
+// they are reported together with the ones found here, up to 20, as InputError(s).
 // The result's survey has md, inc, azi and line; its source, metadata and parameters are the
 // caller's to fill.
 InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_azimuth,
@@ -116,7 +118,9 @@ InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_az
 InclinometerLog desurvey_a0a180(ProbeReadings&& r, const ProbeOptions& o,
                                 std::vector<InputError> errors = {});
 
-// Derived from a desurveyed displacement or a0a180 log, on demand:
+// Derived on demand from a desurveyed displacement or a0a180 log, from its survey.md, disp_a,
+// disp_b and a_axis_azimuth (one value per station of the shortest of the three arrays; none
+// once they have been moved out of the log):
 // the inclination and azimuth (rad) of each interval k (station k-1 -> k; index 0 is 0),
 struct IntervalDirections {
     std::vector<double> inc, azi;

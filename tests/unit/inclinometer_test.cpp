@@ -313,7 +313,7 @@ TEST(InclinometerReader, SurveyFormatDelegatesToSurveyCsv) {
     EXPECT_NEAR(log.survey.inc[1], 1 * kDeg, kTol);
 }
 
-// The reader asks a seekable stream for its size (to read it into one block) and must leave a
+// The reader asks a seekable stream for its size (to size its arrays) and must leave a
 // stream that cannot tell, or one already partly read, as it found it: the same log from a
 // string stream, from a stream that cannot seek, and from a stream whose first line was read
 // by the caller.
@@ -472,11 +472,23 @@ TEST(InclinometerReader, ErrorsCarryFileAndLine) {
 }
 
 // The two steps of read_inclinometer_log, read_log_readings (the rows as written, in file order)
-// and desurvey_log, give the same log as the one call, for each format.
+// and desurvey_log, give the same log as the one call, for each format, when the log reads:
+// the hand logs, and a0a180.csv below with a gap, a checksum outlier and bottom-up rows.
 TEST(InclinometerReader, ReadingsThenDesurveyIsTheWholeRead) {
-    for (const char* file : {"a0a180_hand.csv", "disp_hand.csv", "disp_hand_cm.csv"}) {
-        const InclinometerLog whole = read_inclinometer_log_file(data(file));
-        eou::io::LogReadings r = eou::io::read_log_readings_file(data(file));
+    std::string text = "# hole: G\n# date: 2026-05-01\n# latitude_deg: 52\ndepth,A0,A180,B0,B180\n";
+    for (int k = 30; k >= 1; --k)
+        if (k != 12) text += std::to_string(0.5 * k) + "," + std::to_string(100 + k) + "," +
+                             std::to_string(-90 - k + (k == 20 ? 50 : k % 3)) + ",5,-1\n";
+    const std::string path = eou::test::temp_dir() + "/g.csv";
+    {
+        std::FILE* f = std::fopen(path.c_str(), "w");
+        ASSERT_NE(f, nullptr);
+        std::fputs(text.c_str(), f);
+        std::fclose(f);
+    }
+    for (const std::string& file : {data("a0a180_hand.csv"), data("disp_hand.csv"), data("disp_hand_cm.csv"), path}) {
+        const InclinometerLog whole = read_inclinometer_log_file(file);
+        eou::io::LogReadings r = eou::io::read_log_readings_file(file);
         EXPECT_EQ(r.format, whole.format) << file;
         EXPECT_TRUE(r.survey.md.empty()) << file << ": no stations before the desurvey";
         const InclinometerLog two = eou::io::desurvey_log(std::move(r), LogReadOptions{});
@@ -490,7 +502,19 @@ TEST(InclinometerReader, ReadingsThenDesurveyIsTheWholeRead) {
         EXPECT_EQ(two.disp_a, whole.disp_a) << file;
         EXPECT_EQ(two.flags, whole.flags) << file;
         EXPECT_EQ(two.flags.size(), whole.survey.size()) << file;
+        EXPECT_EQ(two.date, whole.date) << file;
+        EXPECT_EQ(two.survey.params.latitude, whole.survey.params.latitude) << file;
+        EXPECT_EQ(two.warnings, whole.warnings) << file;
+        EXPECT_EQ(two.flagged, whole.flagged) << file;
+        EXPECT_EQ(two.checksum_a.mean, whole.checksum_a.mean) << file;
+        EXPECT_EQ(two.checksum_a.sigma, whole.checksum_a.sigma) << file;
+        EXPECT_EQ(two.checksum_b.count, whole.checksum_b.count) << file;
     }
+    const InclinometerLog g = read_inclinometer_log_file(path);
+    EXPECT_EQ(g.flagged, 1u) << "reading 20's checksum";
+    EXPECT_EQ(g.warnings.size(), 2u) << "the checksum and the gap";
+    EXPECT_TRUE(g.survey.params.latitude.has_value());
+    std::remove(path.c_str());
     // The rows of a0a180_hand.csv as written: 7 readings from line 6.
     const eou::io::LogReadings r = eou::io::read_log_readings_file(data("a0a180_hand.csv"));
     ASSERT_EQ(r.probe.depth.size(), 7u);
@@ -612,6 +636,100 @@ TEST(InclinometerDesurvey, EarlierErrorsAreReportedWithItsOwn) {
         EXPECT_EQ(e.errors()[0].where().line, 3);
         EXPECT_EQ(e.errors()[1].where().line, 2);
         EXPECT_NE(e.errors()[1].message().find("sin(tilt) = 2.4"), std::string::npos) << e.errors()[1].message();
+    }
+}
+
+// Every checksum warning comes before every gap warning (the order of the two checks), even when
+// the gap is higher up the log; each names its line.
+TEST(InclinometerReader, ChecksumWarningsComeBeforeGapWarnings) {
+    std::ostringstream t;
+    t << "depth,A0,A180,B0,B180\n"; // line 1; reading k (depth 0.5 k) on line k + 1 up to k = 3
+    for (int k = 1; k <= 40; ++k) {
+        if (k == 4) continue;                           // reading 5 (line 5) follows a gap
+        const int c = k == 21 ? 80 : (k % 2 ? 18 : 22); // reading 21 (line 21): an outlier
+        t << 0.5 * k << ',' << 500 + c / 2 << ',' << -500 + c / 2 << ",5,5\n";
+    }
+    std::istringstream in(t.str());
+    const InclinometerLog log = read_inclinometer_log(in, "w.csv");
+    ASSERT_EQ(log.warnings.size(), 2u);
+    EXPECT_NE(log.warnings[0].find("w.csv:21: checksum A0+A180 = 80"), std::string::npos) << log.warnings[0];
+    EXPECT_NE(log.warnings[1].find("w.csv:5: 0.5 m between"), std::string::npos) << log.warnings[1];
+}
+
+// A row that does not parse, a repeated depth and a tilt beyond 1 in one log: one InputErrors
+// with all three, in that order (the reader's, then the depths', then the readings').
+TEST(InclinometerReader, RowDepthAndTiltErrorsComeTogether) {
+    std::istringstream in("depth,A0,A180,B0,B180\n"
+                          "0.5,10,10,0,0\n"
+                          "1.0,x,10,0,0\n"
+                          "1.5,10,10,0,0\n"
+                          "1.5,10,10,0,0\n"
+                          "2.0,40000,-40000,0,0\n");
+    try {
+        read_inclinometer_log(in, "t.csv");
+        FAIL() << "accepted";
+    } catch (const eou::InputErrors& e) {
+        ASSERT_EQ(e.errors().size(), 3u);
+        EXPECT_EQ(e.errors()[0].where().line, 3);
+        EXPECT_NE(e.errors()[0].message().find("cannot parse \"x\""), std::string::npos) << e.errors()[0].message();
+        EXPECT_EQ(e.errors()[1].where().line, 5);
+        EXPECT_NE(e.errors()[1].message().find("repeats line 4"), std::string::npos) << e.errors()[1].message();
+        EXPECT_EQ(e.errors()[2].where().line, 6);
+        EXPECT_NE(e.errors()[2].message().find("sin(tilt) = 1.6 > 1"), std::string::npos) << e.errors()[2].message();
+    }
+}
+
+// The arrays are sized from the input's size when it can tell (a file, a string stream): within
+// a few per cent of the rows, where doubling from 4096 would give 32768 for 20,000 rows. A log
+// that is mostly one long comment after its rows keeps no more than a quarter more than its rows.
+TEST(InclinometerReader, RowArraysAreSizedFromTheInput) {
+    std::ostringstream o;
+    o << "depth,A_mm,B_mm\n";
+    const std::size_t n = 20000;
+    for (std::size_t k = 1; k <= n; ++k) o << 10000 + k << ",1.5,-2.5\n"; // rows of one length
+    const std::string text = o.str();
+    std::istringstream sized(text);
+    const eou::io::LogReadings a = eou::io::read_log_readings(sized, "s.csv");
+    ASSERT_EQ(a.displacement.depth.size(), n);
+    EXPECT_LE(a.displacement.depth.capacity(), n + n / 20 + 64);
+    EXPECT_LE(a.displacement.line.capacity(), n + n / 20 + 64);
+    std::istringstream tail(text + "# " + std::string(4'000'000, 'c') + "\n");
+    const InclinometerLog log = read_inclinometer_log(tail, "c.csv");
+    ASSERT_EQ(log.survey.size(), n);
+    for (const std::vector<double>* v : {&log.survey.md, &log.disp_a, &log.disp_b})
+        EXPECT_LE(v->capacity(), n + n / 4 + 64);
+    EXPECT_LE(log.survey.line.capacity(), n + n / 4 + 64);
+}
+
+// Readings built in memory are checked as the reader checks a file: columns of one length
+// (else Error) and finite values (else InputError at the row's line).
+TEST(InclinometerDesurvey, ReadingsAreChecked) {
+    eou::ProbeReadings r;
+    r.source = "m";
+    r.depth = {0.5, 1.0};
+    r.a0 = {1, 2}, r.a180 = {1, 2}, r.b0 = {1, 2}, r.b180 = {1};
+    r.line = {2, 3};
+    EXPECT_THROW(eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{}), eou::Error);
+    r.b180 = {1, 2};
+    r.depth[1] = std::nan("");
+    try {
+        eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{});
+        FAIL() << "NaN depth accepted";
+    } catch (const eou::InputError& e) {
+        EXPECT_EQ(e.where().line, 3);
+        EXPECT_NE(std::string(e.what()).find("depth is not a finite number"), std::string::npos) << e.what();
+    }
+    eou::DisplacementReadings d;
+    d.source = "d";
+    d.depth = {0.5, 1.0};
+    d.a = {0, HUGE_VAL}, d.b = {0, 0};
+    d.line = {2, 3};
+    try {
+        eou::desurvey_displacement(std::move(d), 0.0);
+        FAIL() << "infinite displacement accepted";
+    } catch (const eou::InputError& e) {
+        EXPECT_EQ(e.where().line, 3);
+        EXPECT_NE(std::string(e.what()).find("column 'A' is not a finite number"), std::string::npos) << e.what();
     }
 }
 

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace eou::io {
@@ -330,6 +331,27 @@ const char *parse_number_prefix(const char *first, const char *last, double &v) 
 bool parse_number(std::string_view s, double &v) {
     const char *const first = s.data(), *const last = first + s.size();
     return !s.empty() && parse_number_prefix(first, last, v) == last;
+}
+
+std::uint64_t regular_file_size(const std::string &path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+        return static_cast<std::uint64_t>(st.st_size);
+    return 0;
+}
+
+std::uint64_t remaining_stream_bytes(std::istream &in, const std::string &name) {
+    std::streambuf *const b = in.rdbuf();
+    if (!b)
+        return 0;
+    const std::streampos here = b->pubseekoff(0, std::ios::cur, std::ios::in);
+    if (here == std::streampos(-1))
+        return 0;
+    const std::streampos end = b->pubseekoff(0, std::ios::end, std::ios::in);
+    if (b->pubseekpos(here, std::ios::in) != here)
+        throw InputError({name, 0, 0, ""}, "the stream could not be returned to its position "
+                                           "after its size was asked; cannot read it");
+    return end != std::streampos(-1) && end > here ? static_cast<std::uint64_t>(end - here) : 0;
 }
 
 } // namespace eou::io

@@ -89,6 +89,15 @@ private:
 // The error for a line longer than `cap` bytes (at name:line:1), as LineReader::next throws it.
 InputError line_too_long(const std::string &name, std::int64_t line, std::size_t cap);
 
+// The size in bytes of a regular file, for sizing a reader's arrays; 0 when it is not one (a
+// pipe, a device) or cannot be stat'ed.
+std::uint64_t regular_file_size(const std::string &path);
+
+// The bytes from a stream's position to its end when it can tell (a file or a string stream;
+// not a pipe or a terminal), 0 otherwise, for the same use. The position is left where it was;
+// a stream that cannot be put back there is an InputError at `name`.
+std::uint64_t remaining_stream_bytes(std::istream &in, const std::string &name);
+
 // A line number for SourceLocation (which holds an int): clamped, never wrapped.
 int location_line(std::int64_t line);
 

@@ -10,10 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <memory>
-#include <limits>
-#include <sstream>
 #include <streambuf>
 
 namespace eou::io {
@@ -233,7 +230,7 @@ struct RowSink {
 
 // The usual row read in place: the asked columns are plain numbers (spaces or tabs around them
 // allowed, the delimiter excepted) and the fields before the last asked one have no quotes.
-// `slot[c]` is the index in Row::v of column c, -1 for a column not read. False for anything
+// `slot[c]` is the index in `r` of column c, -1 for a column not read. False for anything
 // else, which the general path of read_rows reads and words the errors of.
 bool fast_row(std::string_view t, char delim, const std::vector<int>& slot, std::array<double, kMaxCols>& r) {
     const char* p = t.data();
@@ -330,24 +327,6 @@ void fill_params(const Header& h, Survey& s) {
 void throw_if(std::vector<InputError>& errors) {
     if (errors.size() == 1) throw errors.front();
     if (!errors.empty()) throw InputErrors(std::move(errors));
-}
-
-// The bytes from a stream's position to its end, when it can tell (a file or a string; not a
-// pipe or a terminal): 0 otherwise. The position is left where it was.
-std::uint64_t stream_size_hint(std::istream& in) {
-    std::streambuf* const b = in.rdbuf();
-    if (!b) return 0;
-    const std::streampos here = b->pubseekoff(0, std::ios::cur, std::ios::in);
-    if (here == std::streampos(-1)) return 0;
-    const std::streampos end = b->pubseekoff(0, std::ios::end, std::ios::in);
-    b->pubseekpos(here, std::ios::in);
-    return end != std::streampos(-1) && end > here ? static_cast<std::uint64_t>(end - here) : 0;
-}
-
-std::uint64_t file_size_hint(const std::string& path) {
-    std::error_code ec;
-    const std::uintmax_t n = std::filesystem::file_size(path, ec);
-    return ec ? 0 : static_cast<std::uint64_t>(n);
 }
 
 // Reads a log's rows; the row errors are collected in `errors`, the others thrown. `size_hint`:
@@ -477,7 +456,7 @@ InclinometerLog desurvey(LogReadings&& r, const ProbeOptions& o, std::vector<Inp
 } // namespace
 
 LogReadings read_log_readings(std::istream& in, const std::string& name, const LogReadOptions& options) {
-    const std::uint64_t size = stream_size_hint(in);
+    const std::uint64_t size = remaining_stream_bytes(in, name);
     LineReader reader(in, name);
     std::vector<InputError> errors;
     LogReadings r = read_readings(reader, name, options, size, errors);
@@ -488,7 +467,7 @@ LogReadings read_log_readings(std::istream& in, const std::string& name, const L
 LogReadings read_log_readings_file(const std::string& path, const LogReadOptions& options) {
     const std::unique_ptr<LineReader> reader = LineReader::open(path, "cannot open the file for reading");
     std::vector<InputError> errors;
-    LogReadings r = read_readings(*reader, path, options, file_size_hint(path), errors);
+    LogReadings r = read_readings(*reader, path, options, regular_file_size(path), errors);
     throw_if(errors);
     return r;
 }
@@ -499,7 +478,7 @@ InclinometerLog desurvey_log(LogReadings&& r, const ProbeOptions& options) {
 
 InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
                                       const LogReadOptions& options) {
-    const std::uint64_t size = stream_size_hint(in);
+    const std::uint64_t size = remaining_stream_bytes(in, name);
     LineReader reader(in, name);
     std::vector<InputError> errors;
     LogReadings r = read_readings(reader, name, options, size, errors);
@@ -509,7 +488,7 @@ InclinometerLog read_inclinometer_log(std::istream& in, const std::string& name,
 InclinometerLog read_inclinometer_log_file(const std::string& path, const LogReadOptions& options) {
     const std::unique_ptr<LineReader> reader = LineReader::open(path, "cannot open the file for reading");
     std::vector<InputError> errors;
-    LogReadings r = read_readings(*reader, path, options, file_size_hint(path), errors);
+    LogReadings r = read_readings(*reader, path, options, regular_file_size(path), errors);
     return desurvey(std::move(r), options, std::move(errors));
 }
 

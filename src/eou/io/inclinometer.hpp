@@ -19,8 +19,10 @@ using eou::InclinometerLog;
 using eou::LogFormat;
 using eou::log_format_name;
 using eou::parse_log_format;
+using eou::ProbeOptions;
 using eou::ProbeUnits;
 using eou::ReadingDepth;
+using eou::ReadingFlag;
 
 struct LogReadOptions : ProbeOptions {
     std::optional<LogFormat> format;  // --input-format (otherwise detected from the header row)
@@ -38,12 +40,16 @@ struct LogReadings {
     ProbeReadings probe;               // format a0a180
 };
 
-// Reads a log's rows, or throws InputErrors with up to 20 row errors.
+// Reads a log's rows, in file order, without judging them beyond what reading needs (sorting,
+// repeated depths and tilts are the desurvey's). Throws InputError(s) for a log that cannot be
+// read (no header row, an unknown format, missing columns, up to 20 rows that do not parse) and
+// Error for a probe constant that is not > 0.
 LogReadings read_log_readings(std::istream& in, const std::string& name, const LogReadOptions& options = {});
 LogReadings read_log_readings_file(const std::string& path, const LogReadOptions& options = {});
 
 // The stations of a log read (desurvey_displacement or desurvey_a0a180; a survey-format log is
-// returned as read).
+// returned as read). read_inclinometer_log does both steps and reports the rows that do not
+// parse together with the desurvey's errors; read_log_readings throws them first.
 InclinometerLog desurvey_log(LogReadings&& r, const ProbeOptions& options);
 
 // Reads a whole log; collects up to 20 row errors and throws InputErrors with all of them.

@@ -695,13 +695,6 @@ SensorLog read_sensor_log_lines(LineReader &in, const std::string &path,
     return log;
 }
 
-std::uint64_t regular_file_size(const std::string &path) {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
-        return static_cast<std::uint64_t>(st.st_size);
-    return 0;
-}
-
 } // namespace
 
 SensorLog read_sensor_log(std::istream &in, const std::string &path, const SensorLogOptions &opt) {
