@@ -29,6 +29,24 @@ constexpr double kTol = 1e-12;
 
 std::string data(const std::string& f) { return eou::test::source_path("tests/data/batch/" + f); }
 
+// The input errors that `read` throws: those of an InputErrors, or the one InputError. The test
+// fails (and the list is empty) when it throws none.
+template <class Read> std::vector<eou::InputError> input_errors(Read&& read) {
+    try {
+        read();
+    } catch (const eou::InputErrors& e) {
+        return e.errors();
+    } catch (const eou::InputError& e) {
+        return {e};
+    }
+    ADD_FAILURE() << "no input error was thrown";
+    return {};
+}
+
+bool has(const eou::InputError& e, const std::string& text) {
+    return std::string(e.what()).find(text) != std::string::npos;
+}
+
 std::string meta_value(const InclinometerLog& log, const std::string& key) {
     for (const auto& [k, v] : log.survey.metadata)
         if (k == key) return v;
@@ -296,13 +314,10 @@ TEST(InclinometerReader, A0A180GapAndOverlap) {
     LogReadOptions o;
     o.wheel_base = 0.6;
     std::istringstream over("depth,A0,A180,B0,B180\n0.5,100,-100,0,0\n1.0,100,-100,0,0\n");
-    try {
-        read_inclinometer_log(over, "o.csv", o);
-        FAIL() << "overlap accepted";
-    } catch (const eou::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("o.csv:3"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("less than the wheel base 0.6 m"), std::string::npos) << e.what();
-    }
+    const auto e = input_errors([&] { read_inclinometer_log(over, "o.csv", o); });
+    ASSERT_EQ(e.size(), 1u) << "overlap accepted";
+    EXPECT_TRUE(has(e[0], "o.csv:3")) << e[0].what();
+    EXPECT_TRUE(has(e[0], "less than the wheel base 0.6 m")) << e[0].what();
 }
 
 TEST(InclinometerReader, SurveyFormatDelegatesToSurveyCsv) {
@@ -349,35 +364,22 @@ TEST(InclinometerReader, SeekableAndUnseekableStreamsReadTheSame) {
 // change over 0 m; its direction is NaN along one axis and infinite along the other).
 TEST(InclinometerReader, ZeroLengthIntervalIsAnErrorToo) {
     std::istringstream in("depth_m,A_mm,B_mm\n0,0,0\n1,0,0\n1,0,5\n");
-    try {
-        read_inclinometer_log(in, "z.csv");
-        FAIL() << "expected InputErrors";
-    } catch (const eou::InputErrors& e) {
-        ASSERT_EQ(e.errors().size(), 2u);
-        EXPECT_NE(std::string(e.errors()[0].what()).find("repeats line 3"), std::string::npos);
-        EXPECT_NE(std::string(e.errors()[1].what()).find("exceeds the interval length 0 m"),
-                  std::string::npos)
-            << e.errors()[1].what();
-    }
+    const auto e = input_errors([&] { read_inclinometer_log(in, "z.csv"); });
+    ASSERT_EQ(e.size(), 2u);
+    EXPECT_TRUE(has(e[0], "repeats line 3")) << e[0].what();
+    EXPECT_TRUE(has(e[1], "exceeds the interval length 0 m")) << e[1].what();
 }
 
 // A read error is reported as one, not as a short or empty log (a directory opens but cannot be
 // read).
 TEST(InclinometerReader, ReadErrorIsReported) {
-    try {
-        read_inclinometer_log_file(eou::test::source_path("tests/data/batch"));
-        FAIL() << "expected InputError";
-    } catch (const eou::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("read error"), std::string::npos) << e.what();
-    }
-    try {
-        read_inclinometer_log_file(eou::test::source_path("tests/data/batch/no-such-log.csv"));
-        FAIL() << "expected InputError";
-    } catch (const eou::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("no-such-log.csv: cannot open the file for reading"),
-                  std::string::npos)
-            << e.what();
-    }
+    const auto dir = input_errors([] { read_inclinometer_log_file(eou::test::source_path("tests/data/batch")); });
+    ASSERT_EQ(dir.size(), 1u);
+    EXPECT_TRUE(has(dir[0], "read error")) << dir[0].what();
+    const auto none = input_errors(
+        [] { read_inclinometer_log_file(eou::test::source_path("tests/data/batch/no-such-log.csv")); });
+    ASSERT_EQ(none.size(), 1u);
+    EXPECT_TRUE(has(none[0], "no-such-log.csv: cannot open the file for reading")) << none[0].what();
 }
 
 // Rows are read in place when their numbers are plain and by the general field splitter
@@ -392,13 +394,10 @@ TEST(InclinometerReader, PlainAndGeneralRowsReadTheSame) {
                               "\"1.0\"\t20\t-18\t4\t-2\n";
     std::istringstream a(plain), b(mixed);
     const InclinometerLog la = read_inclinometer_log(a, "a.csv");
-    try {
-        read_inclinometer_log(b, "b.csv");
-        FAIL() << "a quoted depth is not a number";
-    } catch (const eou::InputError& e) {
-        EXPECT_EQ(e.where().line, 3);
-        EXPECT_EQ(e.where().column, 1);
-    }
+    const auto quoted = input_errors([&] { read_inclinometer_log(b, "b.csv"); });
+    ASSERT_EQ(quoted.size(), 1u) << "a quoted depth is not a number";
+    EXPECT_EQ(quoted[0].where().line, 3);
+    EXPECT_EQ(quoted[0].where().column, 1);
     const auto same = [&la](const std::string& text) {
         std::istringstream in(text);
         const InclinometerLog l = read_inclinometer_log(in, "c.csv");
@@ -417,14 +416,11 @@ TEST(InclinometerReader, PlainAndGeneralRowsReadTheSame) {
     // tab-delimited, the first column empty and not read: the leading tab is its delimiter
     same("note\tdepth\tA0\tA180\tB0\tB180\n\t0.5\t12.5\t-10.5\t3\t-1\nx\t1.0\t20\t-18\t4\t-2\n");
     std::istringstream empty("depth\tA0\tA180\tB0\tB180\tnote\n0.5\t12\t\t3\t-1\t7\n");
-    try {
-        read_inclinometer_log(empty, "e.csv");
-        FAIL() << "an empty A180 field";
-    } catch (const eou::InputError& e) {
-        EXPECT_EQ(e.where().line, 2);
-        EXPECT_EQ(e.where().column, 8) << e.what();
-        EXPECT_NE(std::string(e.what()).find("'A180'"), std::string::npos) << e.what();
-    }
+    const auto e = input_errors([&] { read_inclinometer_log(empty, "e.csv"); });
+    ASSERT_EQ(e.size(), 1u) << "an empty A180 field";
+    EXPECT_EQ(e[0].where().line, 2);
+    EXPECT_EQ(e[0].where().column, 8) << e[0].what();
+    EXPECT_TRUE(has(e[0], "'A180'")) << e[0].what();
 }
 
 // An interval's displacement may not exceed its length, nor a reading's tilt 90 degrees: the
@@ -456,15 +452,11 @@ TEST(InclinometerReader, TiltLimitIsOneExactly) {
 
 TEST(InclinometerReader, ErrorsCarryFileAndLine) {
     std::istringstream bad("depth_m,A_mm,B_mm\n0,0,0\n0.5,1..2,0\n1.0,0,x\n");
-    try {
-        read_inclinometer_log(bad, "bad.csv");
-        FAIL() << "expected InputErrors";
-    } catch (const eou::InputErrors& e) {
-        ASSERT_EQ(e.errors().size(), 2u);
-        EXPECT_EQ(e.errors()[0].where().line, 3);
-        EXPECT_EQ(e.errors()[0].where().column, 5);
-        EXPECT_EQ(e.errors()[1].where().line, 4);
-    }
+    const auto e = input_errors([&] { read_inclinometer_log(bad, "bad.csv"); });
+    ASSERT_EQ(e.size(), 2u);
+    EXPECT_EQ(e[0].where().line, 3);
+    EXPECT_EQ(e[0].where().column, 5);
+    EXPECT_EQ(e[1].where().line, 4);
     std::istringstream unknown("foo,bar\n1,2\n");
     EXPECT_THROW(read_inclinometer_log(unknown, "u.csv"), eou::InputError);
     std::istringstream toolarge("depth_m,A_mm,B_mm\n0,0,0\n0.5,600,0\n");
@@ -480,12 +472,7 @@ TEST(InclinometerReader, ReadingsThenDesurveyIsTheWholeRead) {
         if (k != 12) text += std::to_string(0.5 * k) + "," + std::to_string(100 + k) + "," +
                              std::to_string(-90 - k + (k == 20 ? 50 : k % 3)) + ",5,-1\n";
     const std::string path = eou::test::temp_dir() + "/g.csv";
-    {
-        std::FILE* f = std::fopen(path.c_str(), "w");
-        ASSERT_NE(f, nullptr);
-        std::fputs(text.c_str(), f);
-        std::fclose(f);
-    }
+    eou::test::write_file(path, text);
     for (const std::string& file : {data("a0a180_hand.csv"), data("disp_hand.csv"), data("disp_hand_cm.csv"), path}) {
         const InclinometerLog whole = read_inclinometer_log_file(file);
         eou::io::LogReadings r = eou::io::read_log_readings_file(file);
@@ -628,15 +615,11 @@ TEST(InclinometerDesurvey, EarlierErrorsAreReportedWithItsOwn) {
     r.a0 = {60000, 10}, r.a180 = {-60000, 10}, r.b0 = {0, 0}, r.b180 = {0, 0}; // sinθ = 2.4
     r.line = {2, 4};
     std::vector<eou::InputError> before{eou::InputError({"e.csv", 3, 5, "A0"}, "cannot parse")};
-    try {
-        eou::desurvey_a0a180(std::move(r), eou::ProbeOptions{}, before);
-        FAIL() << "a tilt beyond 1 accepted";
-    } catch (const eou::InputErrors& e) {
-        ASSERT_EQ(e.errors().size(), 2u);
-        EXPECT_EQ(e.errors()[0].where().line, 3);
-        EXPECT_EQ(e.errors()[1].where().line, 2);
-        EXPECT_NE(e.errors()[1].message().find("sin(tilt) = 2.4"), std::string::npos) << e.errors()[1].message();
-    }
+    const auto e = input_errors([&] { eou::desurvey_a0a180(std::move(r), eou::ProbeOptions{}, before); });
+    ASSERT_EQ(e.size(), 2u) << "a tilt beyond 1 accepted";
+    EXPECT_EQ(e[0].where().line, 3);
+    EXPECT_EQ(e[1].where().line, 2);
+    EXPECT_TRUE(has(e[1], "sin(tilt) = 2.4")) << e[1].what();
 }
 
 // Every checksum warning comes before every gap warning (the order of the two checks), even when
@@ -665,18 +648,14 @@ TEST(InclinometerReader, RowDepthAndTiltErrorsComeTogether) {
                           "1.5,10,10,0,0\n"
                           "1.5,10,10,0,0\n"
                           "2.0,40000,-40000,0,0\n");
-    try {
-        read_inclinometer_log(in, "t.csv");
-        FAIL() << "accepted";
-    } catch (const eou::InputErrors& e) {
-        ASSERT_EQ(e.errors().size(), 3u);
-        EXPECT_EQ(e.errors()[0].where().line, 3);
-        EXPECT_NE(e.errors()[0].message().find("cannot parse \"x\""), std::string::npos) << e.errors()[0].message();
-        EXPECT_EQ(e.errors()[1].where().line, 5);
-        EXPECT_NE(e.errors()[1].message().find("repeats line 4"), std::string::npos) << e.errors()[1].message();
-        EXPECT_EQ(e.errors()[2].where().line, 6);
-        EXPECT_NE(e.errors()[2].message().find("sin(tilt) = 1.6 > 1"), std::string::npos) << e.errors()[2].message();
-    }
+    const auto e = input_errors([&] { read_inclinometer_log(in, "t.csv"); });
+    ASSERT_EQ(e.size(), 3u);
+    EXPECT_EQ(e[0].where().line, 3);
+    EXPECT_TRUE(has(e[0], "cannot parse \"x\"")) << e[0].what();
+    EXPECT_EQ(e[1].where().line, 5);
+    EXPECT_TRUE(has(e[1], "repeats line 4")) << e[1].what();
+    EXPECT_EQ(e[2].where().line, 6);
+    EXPECT_TRUE(has(e[2], "sin(tilt) = 1.6 > 1")) << e[2].what();
 }
 
 // The arrays are sized from the input's size when it can tell (a file, a string stream): within
@@ -712,25 +691,19 @@ TEST(InclinometerDesurvey, ReadingsAreChecked) {
     EXPECT_THROW(eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{}), eou::Error);
     r.b180 = {1, 2};
     r.depth[1] = std::nan("");
-    try {
-        eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{});
-        FAIL() << "NaN depth accepted";
-    } catch (const eou::InputError& e) {
-        EXPECT_EQ(e.where().line, 3);
-        EXPECT_NE(std::string(e.what()).find("depth is not a finite number"), std::string::npos) << e.what();
-    }
+    const auto nan = input_errors([&] { eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{}); });
+    ASSERT_EQ(nan.size(), 1u) << "NaN depth accepted";
+    EXPECT_EQ(nan[0].where().line, 3);
+    EXPECT_TRUE(has(nan[0], "depth is not a finite number")) << nan[0].what();
     eou::DisplacementReadings d;
     d.source = "d";
     d.depth = {0.5, 1.0};
     d.a = {0, HUGE_VAL}, d.b = {0, 0};
     d.line = {2, 3};
-    try {
-        eou::desurvey_displacement(std::move(d), 0.0);
-        FAIL() << "infinite displacement accepted";
-    } catch (const eou::InputError& e) {
-        EXPECT_EQ(e.where().line, 3);
-        EXPECT_NE(std::string(e.what()).find("column 'A' is not a finite number"), std::string::npos) << e.what();
-    }
+    const auto inf = input_errors([&] { eou::desurvey_displacement(std::move(d), 0.0); });
+    ASSERT_EQ(inf.size(), 1u) << "infinite displacement accepted";
+    EXPECT_EQ(inf[0].where().line, 3);
+    EXPECT_TRUE(has(inf[0], "column 'A' is not a finite number")) << inf[0].what();
 }
 
 } // namespace
