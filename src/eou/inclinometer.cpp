@@ -5,7 +5,6 @@
 #include "eou/units.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -194,24 +193,6 @@ void stations_from_profile(Profile&& p, double a_az, const std::string& source, 
 }
 
 } // namespace
-
-std::string log_format_name(LogFormat f) {
-    switch (f) {
-    case LogFormat::Survey: return "survey";
-    case LogFormat::Displacement: return "displacement";
-    case LogFormat::A0A180: return "a0a180";
-    }
-    return "?";
-}
-
-std::optional<LogFormat> parse_log_format(const std::string& s) {
-    std::string l = s;
-    for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (l == "survey") return LogFormat::Survey;
-    if (l == "displacement") return LogFormat::Displacement;
-    if (l == "a0a180") return LogFormat::A0A180;
-    return std::nullopt;
-}
 
 const char* reading_flag_name(ReadingFlag f) {
     switch (f) {

@@ -37,10 +37,7 @@
 
 namespace eou {
 
-enum class LogFormat { Survey, Displacement, A0A180 };
-
-std::string log_format_name(LogFormat f);           // "survey", "displacement", "a0a180"
-std::optional<LogFormat> parse_log_format(const std::string& s);
+enum class LogFormat { Survey, Displacement, A0A180 }; // names: io/inclinometer.hpp
 
 enum class ProbeUnits { SinG, Degrees };
 // Which probe wheels an a0a180 reading's depth refers to (the interval hangs below the top

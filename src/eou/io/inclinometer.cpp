@@ -455,6 +455,23 @@ InclinometerLog desurvey(LogReadings&& r, const ProbeOptions& o, std::vector<Inp
 
 } // namespace
 
+std::string log_format_name(LogFormat f) {
+    switch (f) {
+    case LogFormat::Survey: return "survey";
+    case LogFormat::Displacement: return "displacement";
+    case LogFormat::A0A180: return "a0a180";
+    }
+    return "?";
+}
+
+std::optional<LogFormat> parse_log_format(const std::string& s) {
+    const std::string l = lower(s);
+    if (l == "survey") return LogFormat::Survey;
+    if (l == "displacement") return LogFormat::Displacement;
+    if (l == "a0a180") return LogFormat::A0A180;
+    return std::nullopt;
+}
+
 LogReadings read_log_readings(std::istream& in, const std::string& name, const LogReadOptions& options) {
     const std::uint64_t size = remaining_stream_bytes(in, name);
     LineReader reader(in, name);

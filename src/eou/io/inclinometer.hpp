@@ -17,12 +17,13 @@ namespace eou::io {
 using eou::ChecksumStats;
 using eou::InclinometerLog;
 using eou::LogFormat;
-using eou::log_format_name;
-using eou::parse_log_format;
 using eou::ProbeOptions;
 using eou::ProbeUnits;
 using eou::ReadingDepth;
 using eou::ReadingFlag;
+
+std::string log_format_name(LogFormat f);           // "survey", "displacement", "a0a180"
+std::optional<LogFormat> parse_log_format(const std::string& s); // any case
 
 struct LogReadOptions : ProbeOptions {
     std::optional<LogFormat> format;  // --input-format (otherwise detected from the header row)
