@@ -454,7 +454,8 @@ int execute(const RunOptions& o, Context& ctx) {
     // their K-sigma values derived there too (most of a row's cost after the engine's); a
     // --stations selection (which holds a row until the next) is formatted in order.
     const bool split = parallel && selection.all();
-    rs.derive_rows = !split;
+    // The per-term table prints no K-sigma value: nothing derives one for it.
+    rs.derive_rows = !split && !o.per_term;
     std::unique_ptr<BlockPipeline> pipeline; // while it runs, warnings wait for the rows before them
     std::vector<std::pair<std::size_t, std::string>> deferred; // (blocks written first, warning)
     auto warn = [&ctx, &bar](const std::string& w) {
