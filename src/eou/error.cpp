@@ -33,4 +33,9 @@ InputError::InputError(SourceLocation where, std::string message)
 InputErrors::InputErrors(std::vector<InputError> errors)
     : Error(join_all(errors)), errors_(std::move(errors)) {}
 
+void throw_if_errors(std::vector<InputError>& errors) {
+    if (errors.size() == 1) throw errors.front();
+    if (!errors.empty()) throw InputErrors(std::move(errors));
+}
+
 } // namespace eou

@@ -62,6 +62,10 @@ public:
     using Error::Error;
 };
 
+// Throws what a reader collected: nothing when `errors` is empty, the InputError itself when
+// there is one, else InputErrors with them all.
+void throw_if_errors(std::vector<InputError>& errors);
+
 // An output that could not be written (disk full, file-size limit, permissions): a resource
 // problem of the run, not of one input, so batch jobs stop on it instead of skipping a hole.
 class OutputError : public Error {

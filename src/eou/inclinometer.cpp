@@ -24,11 +24,6 @@ std::string fmt(double v) {
     return o.str();
 }
 
-void throw_if(std::vector<InputError>& errors) {
-    if (errors.size() == 1) throw errors.front();
-    if (!errors.empty()) throw InputErrors(std::move(errors));
-}
-
 // The readings' arrays as the desurvey needs them: all of one length (else Error, a caller's
 // mistake), every value finite (else an InputError at the row's line, collected, and false:
 // the caller throws them with those found before, as nothing can be computed from them).
@@ -183,7 +178,7 @@ void stations_from_profile(Profile&& p, double a_az, const std::string& source, 
         s.azi.push_back(azi);
         va = na, vb = nb;
     }
-    throw_if(errors);
+    throw_if_errors(errors);
     s.md = std::move(p.depth);
     s.line = std::move(p.line);
     log.disp_a = std::move(p.da);
@@ -211,7 +206,7 @@ void check_probe_options(const ProbeOptions& o) {
 
 InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_azimuth,
                                       std::vector<InputError> errors) {
-    if (!check_readings(r.depth, r.line, {{"A", &r.a}, {"B", &r.b}}, r.source, errors)) throw_if(errors);
+    if (!check_readings(r.depth, r.line, {{"A", &r.a}, {"B", &r.b}}, r.source, errors)) throw_if_errors(errors);
     sort_and_check_depths(r.depth, r.line, {&r.a, &r.b}, r.source, errors);
     const std::size_t n = r.depth.size();
     if (errors.empty() && n < 2)
@@ -243,7 +238,7 @@ InclinometerLog desurvey_a0a180(ProbeReadings&& r, const ProbeOptions& o, std::v
     check_probe_options(o);
     if (!check_readings(r.depth, r.line, {{"A0", &r.a0}, {"A180", &r.a180}, {"B0", &r.b0}, {"B180", &r.b180}},
                         r.source, errors))
-        throw_if(errors);
+        throw_if_errors(errors);
     sort_and_check_depths(r.depth, r.line, {&r.a0, &r.a180, &r.b0, &r.b180}, r.source, errors);
     const std::string& name = r.source;
     const std::size_t n = r.depth.size();
@@ -306,7 +301,7 @@ InclinometerLog desurvey_a0a180(ProbeReadings&& r, const ProbeOptions& o, std::v
         ca.add(a0[k], a180[k]);
         cb.add(b0[k], b180[k]);
     }
-    throw_if(errors);
+    throw_if_errors(errors);
     ca.mean(n);
     cb.mean(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -380,7 +375,7 @@ InclinometerLog desurvey_a0a180(ProbeReadings&& r, const ProbeOptions& o, std::v
     }
     log.warnings.insert(log.warnings.end(), std::make_move_iterator(gap_warnings.begin()),
                         std::make_move_iterator(gap_warnings.end()));
-    throw_if(errors);
+    throw_if_errors(errors);
     stations_from_profile(std::move(p), o.a_axis_azimuth, name, log, errors);
     return log;
 }

@@ -324,11 +324,6 @@ void fill_params(const Header& h, Survey& s) {
     s.params.vertical_inc_limit = num("vertical_inc_limit_deg", units::kDeg);
 }
 
-void throw_if(std::vector<InputError>& errors) {
-    if (errors.size() == 1) throw errors.front();
-    if (!errors.empty()) throw InputErrors(std::move(errors));
-}
-
 // Reads a log's rows; the row errors are collected in `errors`, the others thrown. `size_hint`:
 // the input's size in bytes when known (0 otherwise), to size the arrays of the rows.
 LogReadings read_readings(LineReader& reader, const std::string& name, const LogReadOptions& o,
@@ -400,7 +395,7 @@ LogReadings read_readings(LineReader& reader, const std::string& name, const Log
             errors.emplace_back(SourceLocation{name, h.header_line, 1, ""},
                                 "displacement log needs A and B columns with the unit in the name "
                                 "(A_mm, B_mm or A_cm, B_cm)");
-        throw_if(errors);
+        throw_if_errors(errors);
         DisplacementReadings& r = log.displacement;
         r.source = name;
         r.header_line = h.header_line;
@@ -419,7 +414,7 @@ LogReadings read_readings(LineReader& reader, const std::string& name, const Log
         errors.emplace_back(SourceLocation{name, h.header_line, 1, ""},
                             "a0a180 log needs columns depth,A0,A180,B0,B180");
     check_probe_options(o);
-    throw_if(errors);
+    throw_if_errors(errors);
     ProbeReadings& r = log.probe;
     r.source = name;
     r.header_line = h.header_line;
@@ -432,7 +427,7 @@ LogReadings read_readings(LineReader& reader, const std::string& name, const Log
 // The stations of a log read; `errors` (its row errors) are reported with the desurvey's own.
 InclinometerLog desurvey(LogReadings&& r, const ProbeOptions& o, std::vector<InputError> errors) {
     if (r.format == LogFormat::Survey) {
-        throw_if(errors);
+        throw_if_errors(errors);
         InclinometerLog log;
         log.format = r.format;
         log.survey = std::move(r.survey);
@@ -477,7 +472,7 @@ LogReadings read_log_readings(std::istream& in, const std::string& name, const L
     LineReader reader(in, name);
     std::vector<InputError> errors;
     LogReadings r = read_readings(reader, name, options, size, errors);
-    throw_if(errors);
+    throw_if_errors(errors);
     return r;
 }
 
@@ -485,7 +480,7 @@ LogReadings read_log_readings_file(const std::string& path, const LogReadOptions
     const std::unique_ptr<LineReader> reader = LineReader::open(path, "cannot open the file for reading");
     std::vector<InputError> errors;
     LogReadings r = read_readings(*reader, path, options, regular_file_size(path), errors);
-    throw_if(errors);
+    throw_if_errors(errors);
     return r;
 }
 
