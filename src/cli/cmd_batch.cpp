@@ -59,7 +59,12 @@ std::string default_model() {
 int execute(const BatchCliOptions& o, Context& ctx) {
     if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw Error("--sigma must be a positive number");
     check_range("--sigma", o.sigma, kSigmaScale);
-    if (!(o.checksum_limit > 0)) throw Error("--checksum-limit must be > 0 (a multiple of sigma)");
+    // The probe options, finite and in range (a probe constant of inf would read every tilt as 0).
+    check_range("--a-axis-azimuth", o.a_axis_azimuth, {-360, 360, "deg"});
+    check_range("--probe-constant", o.probe_constant, {0, 1e9, "", true});
+    check_range("--checksum-limit", o.checksum_limit, {0, 1000, "", true});
+    if (o.wheel_base) check_range("--wheel-base", *o.wheel_base, {0, 100, "m", true});
+    check_range("--outlier-sigma", o.outlier_sigma, kSigmaScale);
     BatchDriverOptions driver;
     BatchOptions& bo = driver.batch;
     if (!o.input_format.empty()) bo.read.format = io::parse_log_format(o.input_format);
@@ -67,12 +72,10 @@ int execute(const BatchCliOptions& o, Context& ctx) {
     bo.read.probe_constant = o.probe_constant;
     bo.read.probe_units = o.probe_units == "deg" ? io::ProbeUnits::Degrees : io::ProbeUnits::SinG;
     bo.read.checksum_limit = o.checksum_limit;
-    if (o.wheel_base && !(*o.wheel_base > 0)) throw Error("--wheel-base must be > 0 (m)");
     bo.read.wheel_base = o.wheel_base;
     bo.read.reading_depth = o.reading_depth == "bottom-wheel" ? io::ReadingDepth::BottomWheel
                                                                : io::ReadingDepth::TopWheel;
     bo.fuse = *parse_fuse_scheme(o.fuse);
-    if (!(o.outlier_sigma > 0)) throw Error("--outlier-sigma must be > 0");
     bo.outlier_k = o.outlier_sigma;
     for (const auto& t : o.tolerances) bo.tolerances.push_back(parse_tolerance(t));
     bo.sigma = o.sigma;

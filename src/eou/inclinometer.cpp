@@ -201,11 +201,18 @@ const char* reading_flag_name(ReadingFlag f) {
 }
 
 void check_probe_options(const ProbeOptions& o) {
-    if (!(o.probe_constant > 0)) throw Error("--probe-constant must be > 0");
+    if (!(o.probe_constant > 0) || !std::isfinite(o.probe_constant))
+        throw Error("--probe-constant must be a finite number > 0");
+    if (!std::isfinite(o.a_axis_azimuth)) throw Error("--a-axis-azimuth must be a finite angle");
+    if (!(o.checksum_limit > 0) || !std::isfinite(o.checksum_limit))
+        throw Error("--checksum-limit must be a finite number > 0 (a multiple of sigma)");
+    if (o.wheel_base && (!(*o.wheel_base > 0) || !std::isfinite(*o.wheel_base)))
+        throw Error("--wheel-base must be a finite length > 0 (m)");
 }
 
 InclinometerLog desurvey_displacement(DisplacementReadings&& r, double a_axis_azimuth,
                                       std::vector<InputError> errors) {
+    if (!std::isfinite(a_axis_azimuth)) throw Error("--a-axis-azimuth must be a finite angle");
     if (!check_readings(r.depth, r.line, {{"A", &r.a}, {"B", &r.b}}, r.source, errors)) throw_if_errors(errors);
     sort_and_check_depths(r.depth, r.line, {&r.a, &r.b}, r.source, errors);
     const std::size_t n = r.depth.size();

@@ -101,7 +101,8 @@ struct ProbeReadings {
     std::vector<int> line;
 };
 
-// Throws Error for a probe constant that is not > 0.
+// Throws Error for a probe constant or checksum limit that is not a finite number > 0, an A-axis
+// azimuth that is not finite, or a wheel base given that is not a finite length > 0.
 void check_probe_options(const ProbeOptions& o);
 
 // The stations of a log. The rows may come in any depth order (they are sorted, stably); every

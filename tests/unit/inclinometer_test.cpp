@@ -681,7 +681,8 @@ TEST(InclinometerReader, RowArraysAreSizedFromTheInput) {
 }
 
 // Readings built in memory are checked as the reader checks a file: columns of one length
-// (else Error) and finite values (else InputError at the row's line).
+// (else Error) and finite values (else InputError at the row's line); and the probe options
+// (else Error).
 TEST(InclinometerDesurvey, ReadingsAreChecked) {
     eou::ProbeReadings r;
     r.source = "m";
@@ -690,6 +691,14 @@ TEST(InclinometerDesurvey, ReadingsAreChecked) {
     r.line = {2, 3};
     EXPECT_THROW(eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{}), eou::Error);
     r.b180 = {1, 2};
+    for (const double bad : {HUGE_VAL, std::nan(""), 0.0}) { // every tilt 0, or no tilt at all
+        eou::ProbeOptions o;
+        o.probe_constant = bad;
+        EXPECT_THROW(eou::desurvey_a0a180(eou::ProbeReadings(r), o), eou::Error) << bad;
+    }
+    eou::ProbeOptions turned;
+    turned.a_axis_azimuth = std::nan("");
+    EXPECT_THROW(eou::desurvey_a0a180(eou::ProbeReadings(r), turned), eou::Error);
     r.depth[1] = std::nan("");
     const auto nan = input_errors([&] { eou::desurvey_a0a180(eou::ProbeReadings(r), eou::ProbeOptions{}); });
     ASSERT_EQ(nan.size(), 1u) << "NaN depth accepted";

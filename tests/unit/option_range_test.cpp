@@ -118,6 +118,8 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
                                              cl + "01-well.csv",
                                              "-m",
                                              source_path("models/iscwsa-mwd-rev4.yaml")};
+    const std::vector<std::string> batch{"batch", source_path("tests/data/batch/a0a180_hand.csv"),
+                                         "--out-dir", dir + "/batch"};
     auto with = [](std::vector<std::string> a, std::vector<std::string> more) {
         a.insert(a.end(), more.begin(), more.end());
         return a;
@@ -139,6 +141,14 @@ TEST(OptionRange, OutOfRangeNumbersAreRefusedByNameThroughTheCli) {
         {{"run", "-m", source_path("models/iscwsa-mwd-rev5.yaml"), "-s",
           source_path("surveys/iscwsa-1.csv"), "--sigma", "1e308"},
          "--sigma: 1e+308 is outside"},
+        // A probe constant of inf once read every A0/A180 tilt as 0 (every hole vertical, exit
+        // 0); an A-axis azimuth of nan failed each hole with a 180 deg dogleg.
+        {with(batch, {"--probe-constant", "inf"}),
+         "--probe-constant: inf is outside the accepted range (0, 1000000000]"},
+        {with(batch, {"--a-axis-azimuth", "nan"}), "--a-axis-azimuth: nan deg is outside"},
+        {with(batch, {"--checksum-limit", "inf"}), "--checksum-limit: inf is outside"},
+        {with(batch, {"--wheel-base", "1e300"}), "--wheel-base: 1e+300 m is outside"},
+        {with(batch, {"--outlier-sigma", "inf"}), "--outlier-sigma: inf is outside"},
         {{"ekf", "--scenario", source_path("tests/data/ekf/good_minimal.yaml"), "--runs", "2",
           "--seed", "-2"},
          "--seed: -2 is outside the accepted range [0, 18446744073709551615]"},

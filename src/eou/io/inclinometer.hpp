@@ -44,7 +44,7 @@ struct LogReadings {
 // Reads a log's rows, in file order, without judging them beyond what reading needs (sorting,
 // repeated depths and tilts are the desurvey's). Throws InputError(s) for a log that cannot be
 // read (no header row, an unknown format, missing columns, up to 20 rows that do not parse) and
-// Error for a probe constant that is not > 0.
+// Error for probe options that check_probe_options refuses.
 LogReadings read_log_readings(std::istream& in, const std::string& name, const LogReadOptions& options = {});
 LogReadings read_log_readings_file(const std::string& path, const LogReadOptions& options = {});
 
